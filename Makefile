@@ -1,0 +1,30 @@
+# Two commands for a fresh machine: `make run` (the main job) and `make test` (the suite).
+# Both create .venv if missing. TORCH pins the CPU wheel; a GPU user runs
+# `make TORCH="torch==2.13.0 --index-url https://download.pytorch.org/whl/cu126" venv` or installs torch first.
+PYTHON ?= python3
+VENV ?= .venv
+TORCH ?= torch==2.13.0
+PY := $(VENV)/bin/python
+
+.PHONY: venv run test evaluate bench clean
+venv: $(VENV)/.installed
+$(VENV)/.installed: pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q $(TORCH)
+	$(PY) -m pip install -q -e ".[test]"
+	touch $@
+
+run: venv
+	$(PY) run.py $(ARGS)
+
+test: venv
+	OMP_NUM_THREADS=2 $(PY) -m pytest $(ARGS)
+
+evaluate: venv
+	$(PY) run.py stage=evaluate $(ARGS)
+
+bench: venv
+	$(PY) benchmarks/env_throughput.py
+
+clean:
+	rm -rf $(VENV) outputs multirun
