@@ -20,6 +20,7 @@ from torchrl.envs import EnvBase
 
 from obelisk.env import cells as C
 from obelisk.env import rules
+from obelisk.env.agent_input import env_output
 from obelisk.env.rules import Dynamics, Rewards, World
 from obelisk.tasks.task import SYMBOL_OF, Task
 
@@ -171,21 +172,8 @@ class GridWorldEnv(EnvBase):
         return self._output(reward, action)
 
     def _output(self, reward: torch.Tensor, action: torch.Tensor, with_reward: bool = True):
-        batch = self.batch_size[0]
-        obs = torch.zeros(batch, C.OBS_SIZE, device=self.device)
-        obs[:, :C.BINARY_SIZE] = rules.binary_observation(self._world)
-        obs[:, C.PREV_REWARD] = reward
-        obs[:, C.PREV_ACTION] = torch.nn.functional.one_hot(action, C.N_ACTIONS).float() \
-            if with_reward else 0.0
-        obs[:, C.TIME_FRACTION] = self._t.float() / self.max_steps
-        obs[:, C.LAST_TRIAL] = 1.0  # a bare env is one real trial; the thinking wrapper rewrites it
-        done = (self._t >= self.max_steps).view(batch, 1)
-        obs[:, C.END_OF_TRIAL] = done.view(-1).float()
-        out = {"observation": obs, "binary_obs": obs[:, :C.BINARY_SIZE],
-               "done": done, "terminated": torch.zeros_like(done), "truncated": done.clone()}
-        if with_reward:
-            out["reward"] = reward.view(batch, 1)
-        return TensorDict(out, batch_size=self.batch_size, device=self.device)
+        return env_output(rules.binary_observation(self._world), reward, action, self._t,
+                          self.max_steps, with_reward)
 
     def settings(self) -> dict:
         """The rules' constants, for logs and manifests."""
