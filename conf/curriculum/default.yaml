@@ -1,0 +1,12 @@
+# The evolving task pool (obelisk.curriculum.TaskPool; the paper's "Agent structure and training").
+# Build it with hydra.utils.instantiate(cfg.curriculum, seed=cfg.seed), or read the keys.
+_target_: obelisk.curriculum.TaskPool
+n_tasks: 100            # tasks in the pool; the batch is n_tasks x replicas (paper: 100 x 50 = 5000)
+replicas: 50
+pretrain_episodes: 1000 # episodes on the 10 starting tasks (tiled) before any generation
+# The paper says only "periodically". Each event costs one extra episode on the candidates,
+# so every 10 episodes is a 10% overhead, and replacing 10% of the pool per event turns the
+# pool over on the scale of ~100 episodes: slow, as the paper says, next to 1000 of pre-training.
+generate_every: 10
+replace_fraction: 0.1   # lowest-scoring share of the pool replaced by the best candidates
+withheld: [zombie, angel, killer]  # never all together in a training task (the test task holds them)

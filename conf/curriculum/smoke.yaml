@@ -1,0 +1,8 @@
+# Seconds, for tests: a tiny pool, one pre-training episode, a generation event every episode.
+_target_: obelisk.curriculum.TaskPool
+n_tasks: 10
+replicas: 2
+pretrain_episodes: 1
+generate_every: 1
+replace_fraction: 0.2
+withheld: [zombie, angel, killer]

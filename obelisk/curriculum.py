@@ -1,0 +1,176 @@
+"""The evolving task pool of the paper ("Agent structure and training").
+
+The batch is ``n_tasks`` tasks x ``replicas`` copies; env ``i`` plays task
+``i // replicas``. The pool starts as the 10 starting tasks tiled to ``n_tasks``
+(pre-training). After ``pretrain_episodes`` episodes, every ``generate_every``
+episodes the trainer generates ``n_tasks`` random candidates (``generate``), runs
+one full episode on them, and ``replace`` swaps the lowest-scoring
+``replace_fraction`` of the current tasks for the best-scoring candidates.
+Running episodes is the trainer's job: this module only takes trial rewards in.
+
+>>> pool = TaskPool(n_tasks=20, replicas=2)
+>>> [t.name for t in pool.tasks[9:12]]
+['dig_or_kill', 'pick_and_drop', 'kill_zombies']
+>>> pool.generation_due(999), pool.generation_due(1000), pool.generation_due(1010)
+(False, True, True)
+"""
+
+from collections.abc import Sequence
+from dataclasses import replace as with_fields
+
+import torch
+
+from obelisk.env.gridworld import check_not_withheld
+from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
+from obelisk.tasks.library import starting_tasks
+from obelisk.tasks.task import Task
+
+
+def tile(tasks: Sequence[Task], n: int) -> list[Task]:
+    """``n`` tasks cycling through ``tasks`` (100 from 10: each 10 times)."""
+    return [tasks[i % len(tasks)] for i in range(n)]
+
+
+class TaskPool:
+    """The current ``n_tasks`` training tasks, their latest scores and the history of replacements.
+
+    The constructor takes exactly the keys of ``conf/curriculum/*.yaml`` (plus
+    ``seed`` for the candidates' generator), so ``hydra.utils.instantiate`` builds it.
+
+    Args:
+        n_tasks: tasks in the pool (paper: 100).
+        replicas: copies of each task in the batch (paper: 50).
+        pretrain_episodes: episodes on the starting tasks before any generation (paper: 1000).
+        generate_every: episodes between generation events after pre-training.
+        replace_fraction: share of the pool replaced at each event (paper: 0.1).
+        withheld: element names no task may hold all of.
+        seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
+    """
+
+    def __init__(self, n_tasks: int = 100, replicas: int = 50, pretrain_episodes: int = 1000,
+                 generate_every: int = 10, replace_fraction: float = 0.1,
+                 withheld: Sequence[str] | None = DEFAULT_WITHHELD, seed: int = 0):
+        if n_tasks < 1 or replicas < 1 or generate_every < 1 or not 0 <= replace_fraction <= 1:
+            raise ValueError(f"bad curriculum settings: n_tasks={n_tasks}, replicas={replicas}, "
+                             f"generate_every={generate_every}, replace_fraction={replace_fraction}")
+        self.n_tasks, self.replicas = n_tasks, replicas
+        self.pretrain_episodes, self.generate_every = pretrain_episodes, generate_every
+        self.replace_fraction = replace_fraction
+        self.withheld = tuple(str(name) for name in (withheld or ()))  # hydra gives a ListConfig
+        self.rng = torch.Generator().manual_seed(int(seed))
+        self.tasks: list[Task] = []
+        self.set_tasks(tile(starting_tasks(), n_tasks))
+        self.scores = torch.full((n_tasks,), float("nan"))  # NaN: not scored yet
+        self.generated = 0  # candidates drawn so far, for unique names
+        self.history: list[dict] = []
+
+    def set_tasks(self, tasks: Sequence[Task]) -> None:
+        """Replace the whole pool (refusing withheld tasks)."""
+        if len(tasks) != self.n_tasks:
+            raise ValueError(f"the pool holds {self.n_tasks} tasks, got {len(tasks)}")
+        check_not_withheld(tasks, self.withheld)
+        self.tasks = list(tasks)
+
+    # -- schedule --------------------------------------------------------------
+    def in_pretraining(self, episode: int) -> bool:
+        """Is training episode ``episode`` (0-based) still on the starting tasks only?"""
+        return episode < self.pretrain_episodes
+
+    def generation_due(self, episode: int) -> bool:
+        """Should a generation event run before training episode ``episode`` (0-based)?
+
+        The first one comes right after pre-training, then every ``generate_every`` episodes.
+        """
+        since = episode - self.pretrain_episodes
+        return since >= 0 and since % self.generate_every == 0
+
+    # -- generation and selection ----------------------------------------------
+    def generate(self, n: int | None = None) -> list[Task]:
+        """``n`` (default ``n_tasks``) new random candidates, named ``gen<k>`` uniquely over the run."""
+        n = self.n_tasks if n is None else n
+        tasks = random_tasks(n, self.rng, withheld=self.withheld)
+        named = [with_fields(t, name=f"gen{self.generated + i}") for i, t in enumerate(tasks)]
+        self.generated += n
+        return named
+
+    @staticmethod
+    def score(trial_rewards: torch.Tensor, replicas: int) -> torch.Tensor:
+        """Task scores ``[n_tasks]`` from true trial rewards ``[n_tasks * replicas, n_trials]``.
+
+        The paper: "the difference between last-trial reward and first-trial reward,
+        mean-centered and divided by one plus the standard deviation of scores over the
+        50 replicates of the task". Our reading: each env's gain ``d = last - first``;
+        per task its mean ``m`` and (population) standard deviation ``s`` over the
+        replicates; the score is ``(m - mean over tasks of m) / (1 + s)``. Centring has
+        to be across tasks (centring over a task's own replicates would always give 0);
+        dividing by ``1 + s`` favours tasks whose gain is reliable, and the 1 keeps
+        tasks with no spread from blowing up.
+
+        >>> rewards = torch.tensor([[0., 5., 2.], [1., 0., 1.],   # task 0: gains 2, 0
+        ...                         [0., 0., 0.], [2., 0., 2.]])  # task 1: gains 0, 0
+        >>> TaskPool.score(rewards, replicas=2)
+        tensor([ 0.2500, -0.5000])
+        """
+        if trial_rewards.dim() != 2 or trial_rewards.shape[0] % replicas:
+            raise ValueError(f"trial_rewards must be [n_tasks * {replicas}, n_trials], "
+                             f"got {tuple(trial_rewards.shape)}")
+        gain = (trial_rewards[:, -1] - trial_rewards[:, 0]).float().view(-1, replicas)
+        mean, spread = gain.mean(1), gain.std(1, correction=0)
+        return (mean - mean.mean()) / (1 + spread)
+
+    def observe(self, trial_rewards: torch.Tensor) -> torch.Tensor:
+        """Score the current tasks from a training episode's trial rewards; kept in ``scores``."""
+        self.scores = self.score(trial_rewards, self.replicas)
+        if self.scores.shape[0] != self.n_tasks:
+            raise ValueError(f"got rewards for {self.scores.shape[0]} tasks, the pool has {self.n_tasks}")
+        return self.scores
+
+    def replace(self, current_scores: torch.Tensor | None, candidates: Sequence[Task],
+                candidate_scores: torch.Tensor, fraction: float | None = None,
+                episode: int = -1) -> list[int]:
+        """Swap the lowest-scoring ``fraction`` of the pool for the best candidates.
+
+        ``current_scores`` (None: the latest ``observe``) scores the current tasks;
+        ``candidate_scores`` the candidates, each from its own batch. ``round(fraction *
+        n_tasks)`` tasks go (at most ``len(candidates)``); the newcomers take their slots,
+        so the other tasks keep their index. Ties go to the lower index; NaN scores sort
+        above all. Returns the replaced slots and logs the event in ``history``.
+        """
+        current = (self.scores if current_scores is None else current_scores).float()
+        candidate_scores = candidate_scores.float()
+        if current.shape != (self.n_tasks,) or candidate_scores.shape != (len(candidates),):
+            raise ValueError(f"need {self.n_tasks} current and {len(candidates)} candidate scores, "
+                             f"got {tuple(current.shape)} and {tuple(candidate_scores.shape)}")
+        check_not_withheld(candidates, self.withheld)
+        fraction = self.replace_fraction if fraction is None else fraction
+        k = min(round(fraction * self.n_tasks), len(candidates))
+        worst = torch.argsort(current, stable=True)[:k].tolist()
+        best = torch.argsort(candidate_scores, descending=True, stable=True)[:k].tolist()
+        self.history.append({
+            "episode": episode, "slots": worst,
+            "removed": [self.tasks[i].name for i in worst],
+            "removed_scores": [float(current[i]) for i in worst],
+            "added": [candidates[j].name for j in best],
+            "added_scores": [float(candidate_scores[j]) for j in best]})
+        self.scores = current.clone()
+        for slot, j in zip(worst, best):
+            self.tasks[slot] = candidates[j]
+            self.scores[slot] = candidate_scores[j]
+        return worst
+
+    # -- checkpoints -------------------------------------------------------------
+    def state_dict(self) -> dict:
+        """Everything to resume: tasks as ASCII (with names), scores, history, the generator."""
+        return {"tasks": [t.to_ascii() for t in self.tasks], "names": [t.name for t in self.tasks],
+                "scores": self.scores.clone(), "history": [dict(e) for e in self.history],
+                "generated": self.generated, "rng_state": self.rng.get_state(),
+                "withheld": list(self.withheld)}
+
+    def load_state_dict(self, state: dict) -> None:
+        """Restore a ``state_dict``; refuses tasks holding this pool's withheld combination."""
+        tasks = [Task.from_ascii(text, name=name) for text, name in zip(state["tasks"], state["names"])]
+        self.set_tasks(tasks)
+        self.scores = torch.as_tensor(state["scores"], dtype=torch.float32).clone()
+        self.history = [dict(e) for e in state["history"]]
+        self.generated = int(state["generated"])
+        self.rng.set_state(state["rng_state"])

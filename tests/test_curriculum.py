@@ -1,0 +1,158 @@
+"""The curriculum: starting tasks, random tasks, task scores, replacement, checkpoints."""
+
+import time
+from pathlib import Path
+
+import pytest
+import torch
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from omegaconf import OmegaConf
+
+from obelisk.env.gridworld import GridWorldEnv, WithheldTaskError
+from obelisk.curriculum import TaskPool, tile
+from obelisk.tasks import Task, test_task
+from obelisk.tasks.generate import DEFAULT_WITHHELD, ELEMENTS, random_grids, random_tasks
+from obelisk.tasks.library import starting_tasks
+
+CONF = Path(__file__).resolve().parents[1] / "conf" / "curriculum"
+
+
+# -- starting tasks -------------------------------------------------------------------------
+def test_starting_tasks_are_ten_named_allowed_tasks_that_build_a_training_env():
+    tasks = starting_tasks()
+    assert len(tasks) == 10 and len({t.name for t in tasks}) == 10
+    assert not any(t.contains_all(DEFAULT_WITHHELD) for t in tasks)
+    env = GridWorldEnv(tasks, replicas=2, withheld=DEFAULT_WITHHELD)
+    assert env.reset()["observation"].shape == (20, 837)
+
+
+def test_starting_tasks_show_each_withheld_element_and_each_pair():
+    elements = [t.elements() for t in starting_tasks()]
+    for a in DEFAULT_WITHHELD:
+        for b in DEFAULT_WITHHELD:
+            assert any({a, b} <= e for e in elements), (a, b)
+
+
+def test_the_test_task_is_refused_in_training_mode():
+    with pytest.raises(WithheldTaskError):
+        GridWorldEnv([test_task()], withheld=DEFAULT_WITHHELD)
+
+
+# -- random tasks ---------------------------------------------------------------------------
+def test_100k_generated_tasks_never_hold_the_withheld_combination():
+    generator = torch.Generator().manual_seed(0)
+    for _ in range(10):
+        tasks = random_tasks(10_000, generator)
+        assert not any(t.contains_all(DEFAULT_WITHHELD) for t in tasks)
+        assert all(t.to_ascii().count("@") == 1 for t in tasks[:1000])
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1),
+       withheld=st.lists(st.sampled_from(ELEMENTS), min_size=1, max_size=4, unique=True),
+       p_element=st.floats(0.0, 1.0), p_rooms=st.floats(0.0, 1.0))
+def test_generated_tasks_parse_back_have_one_agent_and_avoid_any_withheld_set(
+        seed, withheld, p_element, p_rooms):
+    tasks = random_tasks(200, torch.Generator().manual_seed(seed), withheld=withheld,
+                         p_element=p_element, p_rooms=p_rooms)
+    for task in tasks:
+        assert not task.contains_all(withheld)
+        assert Task.from_ascii(task.to_ascii(), name=task.name) == task  # also: exactly one agent
+        assert task.to_ascii().count("@") == 1
+
+
+def test_generation_is_deterministic_fast_and_varied():
+    first = random_grids(100, torch.Generator().manual_seed(7))
+    assert torch.equal(first, random_grids(100, torch.Generator().manual_seed(7)))
+    start = time.perf_counter()
+    tasks = random_tasks(100, torch.Generator().manual_seed(8))
+    assert time.perf_counter() - start < 0.5
+    seen = set().union(*(t.elements() for t in tasks))
+    assert seen == {"agent", *ELEMENTS}
+    assert any(t.angel_doors() for t in tasks)  # angel rooms, as in the paper's Figure 1 right
+    assert len({t.to_ascii() for t in tasks}) == 100
+
+
+def test_an_unknown_withheld_name_is_an_error():
+    with pytest.raises(ValueError, match="zombi"):
+        random_tasks(1, torch.Generator(), withheld=("zombi",))
+
+
+# -- the pool -------------------------------------------------------------------------------
+def test_the_pool_starts_as_the_starting_tasks_tiled():
+    pool = TaskPool(n_tasks=100, replicas=1)
+    names = [t.name for t in pool.tasks]
+    assert all(names.count(t.name) == 10 for t in starting_tasks())
+    assert pool.in_pretraining(999) and not pool.in_pretraining(1000)
+    assert tile([1, 2, 3], 5) == [1, 2, 3, 1, 2]
+
+
+def test_score_exact_numbers():
+    # 2 tasks x 3 replicas x 2 trials. Task 0 gains 3, 0, 0: mean 1, std sqrt(2).
+    # Task 1 gains 1, 1, 1: mean 1, std 0. Task 2 gains -2 each: mean -2, std 0.
+    rewards = torch.tensor([[0., 3.], [1., 1.], [2., 2.],
+                            [0., 1.], [1., 2.], [-1., 0.],
+                            [2., 0.], [3., 1.], [4., 2.]])
+    grand_mean = 0.0  # (1 + 1 - 2) / 3
+    expected = torch.tensor([(1 - grand_mean) / (1 + 2 ** 0.5), 1.0, -2.0])
+    assert torch.allclose(TaskPool.score(rewards, replicas=3), expected)
+    # Only the first and last trials count.
+    middle = torch.cat([rewards[:, :1], torch.full((9, 2), 99.0), rewards[:, 1:]], 1)
+    assert torch.allclose(TaskPool.score(middle, replicas=3), expected)
+
+
+def test_replace_swaps_exactly_the_lowest_tenth_for_the_best_candidates():
+    pool = TaskPool(n_tasks=20, replicas=1)
+    before = list(pool.tasks)
+    current = torch.arange(20.0).flip(0)  # slots 19 and 18 score lowest
+    candidates = pool.generate()
+    candidate_scores = torch.zeros(20)
+    candidate_scores[[4, 11]] = torch.tensor([5.0, 7.0])
+    slots = pool.replace(current, candidates, candidate_scores, episode=1000)
+    assert slots == [19, 18]
+    assert pool.tasks[19] is candidates[11] and pool.tasks[18] is candidates[4]
+    assert pool.tasks[:18] == before[:18]
+    assert pool.scores[18:].tolist() == [5.0, 7.0] and pool.scores[:18].tolist() == current[:18].tolist()
+    event = pool.history[-1]
+    assert event["episode"] == 1000 and event["added"] == [candidates[11].name, candidates[4].name]
+    assert event["removed_scores"] == [0.0, 1.0] and event["added_scores"] == [7.0, 5.0]
+
+
+def test_replace_refuses_a_withheld_candidate():
+    pool = TaskPool(n_tasks=10, replicas=1)
+    with pytest.raises(WithheldTaskError):
+        pool.replace(torch.zeros(10), [test_task()], torch.ones(1))
+
+
+def test_a_full_cycle_with_observe_and_the_state_dict_round_trip(tmp_path):
+    pool = TaskPool(n_tasks=10, replicas=2, pretrain_episodes=1, generate_every=1, seed=3)
+    rewards = torch.arange(40.0).view(20, 2)
+    pool.observe(rewards)
+    candidates = pool.generate()
+    pool.replace(None, candidates, TaskPool.score(torch.randn(20, 4), 2), episode=1)
+    torch.save(pool.state_dict(), tmp_path / "pool.pt")
+
+    restored = TaskPool(n_tasks=10, replicas=2, seed=99)
+    restored.load_state_dict(torch.load(tmp_path / "pool.pt", weights_only=True))
+    assert restored.tasks == pool.tasks and restored.history == pool.history
+    assert torch.equal(restored.scores, pool.scores)
+    assert [t.to_ascii() for t in restored.generate()] == [t.to_ascii() for t in pool.generate()]
+    assert restored.generated == pool.generated == 20
+
+
+def test_load_state_dict_refuses_withheld_tasks():
+    pool = TaskPool(n_tasks=1, replicas=1)
+    state = pool.state_dict()
+    state["tasks"], state["names"] = [test_task().to_ascii()], ["test"]
+    with pytest.raises(WithheldTaskError):
+        pool.load_state_dict(state)
+
+
+@pytest.mark.parametrize("name", ["default", "smoke"])
+def test_the_configs_build_a_pool(name):
+    from hydra.utils import instantiate
+
+    cfg = OmegaConf.load(CONF / f"{name}.yaml")
+    pool = instantiate(cfg, seed=1)
+    assert len(pool.tasks) == cfg.n_tasks and pool.withheld == DEFAULT_WITHHELD
