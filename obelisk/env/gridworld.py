@@ -20,9 +20,11 @@ from torchrl.envs import EnvBase
 
 from obelisk.env import cells as C
 from obelisk.env import rules
-from obelisk.env.agent_input import env_output
+from obelisk.env.agent_input import fill_agent_fields, step_output
 from obelisk.env.rules import Dynamics, Rewards, World
-from obelisk.tasks.task import SYMBOL_OF, Task
+# A module import (not ``from ... import Task``): obelisk.tasks imports obelisk.env too,
+# and either package may be imported first.
+import obelisk.tasks.task as task_module
 
 INIT_STATE = "init_state"  # reset key: a world to start from instead of the task's
 
@@ -31,11 +33,11 @@ class WithheldTaskError(ValueError):
     """A training env was given a task holding the withheld combination."""
 
 
-def _as_task(task) -> Task:
-    return task if isinstance(task, Task) else Task.from_ascii(task)
+def _as_task(task) -> "task_module.Task":
+    return task if isinstance(task, task_module.Task) else task_module.Task.from_ascii(task)
 
 
-def check_not_withheld(tasks: Sequence[Task], withheld: Sequence[str] | None) -> None:
+def check_not_withheld(tasks: Sequence["task_module.Task"], withheld: Sequence[str] | None) -> None:
     """Raise WithheldTaskError if any task holds every element of ``withheld``."""
     for i, task in enumerate(tasks):
         if withheld and task.contains_all(withheld):
@@ -43,6 +45,19 @@ def check_not_withheld(tasks: Sequence[Task], withheld: Sequence[str] | None) ->
             raise WithheldTaskError(
                 f"task {label} contains the withheld combination {'+'.join(withheld)}; "
                 "training tasks must not")
+
+
+def action_index(one_hot: torch.Tensor) -> torch.Tensor:
+    """``[B]`` int64 index of a ``[B, 9]`` one-hot action (the first set entry; 0 if none)."""
+    return one_hot.to(torch.uint8).argmax(-1)
+
+
+def observe(world: World, reward: torch.Tensor, action: torch.Tensor, t: torch.Tensor,
+            max_steps: int, after_step: bool = True) -> torch.Tensor:
+    """The ``[B, 837]`` agent input of a world, built in one fresh buffer (layout in ``cells``)."""
+    obs = torch.empty(world.grid.shape[0], C.OBS_SIZE, device=world.grid.device)
+    rules.binary_observation(world, out=obs[:, :C.BINARY_SIZE])
+    return fill_agent_fields(obs, reward, action, t, max_steps, after_step)
 
 
 class GridWorldEnv(EnvBase):
@@ -130,7 +145,7 @@ class GridWorldEnv(EnvBase):
 
     def render(self, i: int = 0) -> str:
         """Env ``i`` as the 9-line ASCII map of ``obelisk.tasks`` (the carried block is not shown)."""
-        return "".join("".join(SYMBOL_OF[int(v)] for v in row) + "\n" for row in self._world.grid[i])
+        return "".join("".join(task_module.SYMBOL_OF[int(v)] for v in row) + "\n" for row in self._world.grid[i])
 
     # -- EnvBase -------------------------------------------------------------
     def _fresh_start(self) -> tuple[World, torch.Tensor]:
@@ -165,15 +180,15 @@ class GridWorldEnv(EnvBase):
                             with_reward=False)
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
-        action = tensordict["action"].to(torch.uint8).argmax(-1)
+        action = action_index(tensordict["action"])
         draws = rules.sample_draws(self.rng, self.batch_size[0], self.device)
         self._world, reward = rules.step(self._world, action, draws, self.rewards, self.dynamics)
         self._t = self._t + 1
         return self._output(reward, action)
 
     def _output(self, reward: torch.Tensor, action: torch.Tensor, with_reward: bool = True):
-        return env_output(rules.binary_observation(self._world), reward, action, self._t,
-                          self.max_steps, with_reward)
+        obs = observe(self._world, reward, action, self._t, self.max_steps, with_reward)
+        return step_output(obs, reward, self._t, self.max_steps, with_reward)
 
     def settings(self) -> dict:
         """The rules' constants, for logs and manifests."""

@@ -1,0 +1,15 @@
+# LSTM actor-critic (obelisk.agent.LSTMActorCritic); input and action sizes come from the env's specs.
+net:
+  _target_: obelisk.agent.LSTMActorCritic
+  hidden_size: 128
+loss:
+  entropy_coeff: 0.01
+  critic_coeff: 0.5
+  advantage: gae        # gae | mc (Monte-Carlo returns, TD(1))
+  gamma: 0.99
+  lmbda: 1.0
+  max_grad_norm: 1.0
+optim:
+  _target_: torch.optim.Adam
+  _partial_: true
+  lr: 1.0e-3

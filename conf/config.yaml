@@ -1,0 +1,39 @@
+# Obelisk: `python run.py` runs the whole pipeline (stage=all) on the cpu preset.
+# One group per component; presets (conf/preset) set sizes for a machine.
+defaults:
+  - _self_
+  - env: gridworld
+  - agent: lstm
+  - worldmodel: default
+  - curriculum: default
+  - thinking: worldmodel
+  - logger: wandb
+  - preset: cpu          # last, so that it overrides the groups and the keys below
+
+stage: all          # train_agent | train_worldmodel | evaluate | watch | all
+seed: 0
+device: auto        # auto: cuda when present, else cpu
+resume: false       # continue from the run directory's last checkpoint
+run_dir: ${hydra:runtime.output_dir}
+
+train:
+  episodes: 3000         # agent training episodes (set by the preset)
+  eval_every: 100        # evaluate on the test task every N episodes
+  eval_envs: 1000        # test-task batch during training
+  checkpoint_every: 50
+  log_every: 10
+
+eval:
+  n_envs: 5000
+  task_file: null        # an ASCII map to evaluate instead of the test task
+  agent_checkpoint: ${oc.env:OBELISK_AGENT_CKPT,checkpoints/cpu/agent.pt}
+  worldmodel_checkpoint: ${oc.env:OBELISK_WM_CKPT,checkpoints/cpu/worldmodel.pt}
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.num}
+  job:
+    chdir: false

@@ -1,0 +1,2 @@
+backend: csv
+csv: true

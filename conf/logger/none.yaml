@@ -1,0 +1,2 @@
+backend: none
+csv: false

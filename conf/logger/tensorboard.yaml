@@ -1,0 +1,3 @@
+# Needs `pip install tensorboard` (the `tensorboard` extra).
+backend: tensorboard
+csv: true

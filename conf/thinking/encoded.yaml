@@ -1,0 +1,7 @@
+# True-latent ablation: the simulator steps, the agent sees D(s, a, E(s, a, r, s')).
+mode: encoded            # the imagination at evaluation: simulator | worldmodel | encoded | none
+train_mode: simulator    # the imagination while training the agent (the paper: simulator)
+n_thinking_trials: 3
+trial_steps: 30
+rewards: {}              # reward overrides inside the imagination only, e.g. {zombie_killed_by_angel: -4.0}
+blank: false             # show all-zero observations while thinking (a baseline)

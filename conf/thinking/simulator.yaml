@@ -1,0 +1,7 @@
+# Thinking in a copy of the simulator, reset to the task's start before each imagined trial.
+mode: simulator          # the imagination at evaluation: simulator | worldmodel | encoded | none
+train_mode: simulator    # the imagination while training the agent (the paper: simulator)
+n_thinking_trials: 3
+trial_steps: 30
+rewards: {}              # reward overrides inside the imagination only, e.g. {zombie_killed_by_angel: -4.0}
+blank: false             # show all-zero observations while thinking (a baseline)

@@ -1,0 +1,60 @@
+"""The LSTM actor-critic, assembled from TorchRL parts and sized from the env's specs.
+
+The LSTM reads the 837-value agent input and writes ``embed``; a linear policy
+head and a linear value head read ``embed``. In a rollout the LSTM steps one
+observation at a time (its state travels in the tensordict, reset by
+``is_init``); for the loss it is re-run over whole episodes in recurrent mode
+with gradients, once, and both heads read that ``embed``.
+
+>>> from obelisk.env import GridWorldEnv
+>>> from obelisk.tasks import test_task
+>>> base = GridWorldEnv([test_task()], replicas=3)
+>>> agent = LSTMActorCritic(base.observation_spec, base.action_spec, hidden_size=16)
+>>> env = agent.wrap_env(base)
+>>> rollout = env.rollout(5, agent.policy)
+>>> rollout["embed"].shape, rollout["action"].shape
+(torch.Size([3, 5, 16]), torch.Size([3, 5, 9]))
+"""
+
+import torch
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModule, TensorDictSequential
+from torch import nn
+from torchrl.envs import Compose, EnvBase, InitTracker, TransformedEnv
+from torchrl.modules import LSTMModule, OneHotCategorical, ProbabilisticActor, ValueOperator
+from torchrl.modules import set_recurrent_mode
+
+
+class LSTMActorCritic(nn.Module):
+    """Policy (``policy``: LSTM then a one-hot categorical actor) and critic heads over ``embed``."""
+
+    def __init__(self, observation_spec, action_spec, hidden_size: int = 128,
+                 obs_key: str = "observation"):
+        super().__init__()
+        obs_size = observation_spec[obs_key].shape[-1]
+        n_actions = action_spec.shape[-1]
+        self.hidden_size = hidden_size
+        self.lstm = LSTMModule(input_size=obs_size, hidden_size=hidden_size,
+                               in_key=obs_key, out_key="embed")
+        head = TensorDictModule(nn.Linear(hidden_size, n_actions), in_keys=["embed"],
+                                out_keys=["logits"])
+        self.actor = ProbabilisticActor(head, in_keys=["logits"], spec=action_spec.clone(),
+                                        distribution_class=OneHotCategorical, return_log_prob=True)
+        self.critic = ValueOperator(nn.Linear(hidden_size, 1), in_keys=["embed"])
+        self.policy = TensorDictSequential(self.lstm, self.actor)
+
+    def wrap_env(self, env: EnvBase) -> TransformedEnv:
+        """Add what the LSTM needs: ``is_init`` flags and zero initial recurrent states."""
+        return TransformedEnv(env, Compose(InitTracker(), self.lstm.make_tensordict_primer()))
+
+    def embed_episodes(self, rollout: TensorDictBase) -> TensorDictBase:
+        """Re-run the LSTM over ``[B, T]`` episodes with gradients; set ``embed`` and ``("next", "embed")``.
+
+        The next step's embedding is the following step's; after the last step
+        of an episode (terminal, never bootstrapped) it is zero.
+        """
+        with set_recurrent_mode(True):
+            self.lstm(rollout)
+        embed = rollout["embed"]
+        rollout["next", "embed"] = torch.cat([embed[:, 1:], torch.zeros_like(embed[:, :1])], dim=1)
+        return rollout

@@ -1,0 +1,168 @@
+"""Training the thinking agent: A2C over whole episodes, on an evolving task pool.
+
+Every episode re-seeds torch and the envs from ``(seed, episode)``, so a run
+resumed from a checkpoint (agent, optimiser, task pool, episode counter) replays
+exactly what an uninterrupted run would have done, on CPU.
+"""
+
+import math
+import os
+
+import torch
+from hydra.utils import instantiate
+from torchrl.objectives import A2CLoss, ValueEstimators
+
+from obelisk.env import GridWorldEnv
+from obelisk.evaluate import evaluate
+from obelisk.tasks import test_task
+from obelisk.thinking import make_thinking_env
+from obelisk.train.checkpoint import load_checkpoint, save_checkpoint
+from obelisk.train.rollout import play_episode
+
+ESTIMATORS = {"gae": ValueEstimators.GAE, "mc": ValueEstimators.TD1}
+
+
+def resolve_device(name: str) -> torch.device:
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    return torch.device(name)
+
+
+def make_loss(agent, cfg) -> A2CLoss:
+    """TorchRL's A2C loss over the agent's heads, with the configured advantage estimator."""
+    if cfg["advantage"] not in ESTIMATORS:
+        raise ValueError(f"agent.loss.advantage={cfg['advantage']!r} is unknown; choose gae or mc")
+    loss = A2CLoss(agent.actor, agent.critic, entropy_coeff=cfg["entropy_coeff"],
+                   critic_coeff=cfg["critic_coeff"], loss_critic_type="l2")
+    params = {"gamma": cfg["gamma"]}
+    if cfg["advantage"] == "gae":
+        params["lmbda"] = cfg["lmbda"]
+    loss.make_value_estimator(ESTIMATORS[cfg["advantage"]], **params)
+    return loss
+
+
+class AgentTrainer:
+    """Holds the agent, its optimiser and the task pool; ``run`` trains to ``train.episodes``."""
+
+    def __init__(self, cfg, checkpoint_path: str):
+        self.cfg, self.checkpoint_path = cfg, checkpoint_path
+        self.device = resolve_device(cfg.device)
+        self.env_cfg = {"rewards": dict(cfg.env.rewards), "dynamics": dict(cfg.env.dynamics)}
+        self.pool = instantiate(cfg.curriculum, seed=cfg.seed)
+        probe = GridWorldEnv([test_task()])
+        build_agent = instantiate(cfg.agent.net, _partial_=True)  # sizes come from the specs
+        self.agent = build_agent(observation_spec=probe.observation_spec,
+                                 action_spec=probe.action_spec).to(self.device)
+        self.loss = make_loss(self.agent, cfg.agent.loss)
+        self.optim = instantiate(cfg.agent.optim)(self.agent.parameters())
+        self.episode = 0
+        self._env, self._env_tasks = None, None
+
+    # -- envs ----------------------------------------------------------------
+    def _episode_seed(self, episode: int, stream: int = 0) -> int:
+        return (int(self.cfg.seed) * 1_000_003 + episode) * 4 + stream
+
+    def _thinking_env(self, tasks, seed: int):
+        th = self.cfg.thinking
+        real = GridWorldEnv(tasks, self.pool.replicas, seed=seed, device=self.device,
+                            withheld=self.pool.withheld, max_steps=th.trial_steps, **self.env_cfg)
+        env = make_thinking_env(real, th.train_mode, seed, th.n_thinking_trials, th.trial_steps)
+        return self.agent.wrap_env(env)
+
+    def _play(self, tasks, seed: int, reuse: bool):
+        if not reuse or self._env_tasks != tasks:
+            env = self._thinking_env(tasks, seed)
+            if reuse:
+                self._env, self._env_tasks = env, list(tasks)
+        env = self._env if reuse else env
+        env.set_seed(seed)
+        torch.manual_seed(seed)
+        with torch.no_grad():
+            return play_episode(env, self.agent.policy, env.base_env.total_steps)
+
+    # -- one episode, one generation event -------------------------------------
+    def train_episode(self) -> dict:
+        rollout = self._play(self.pool.tasks, self._episode_seed(self.episode), reuse=True)
+        trial_return = rollout["next", "trial_return"][:, -1]
+        self.pool.observe(trial_return.cpu())
+        self.agent.embed_episodes(rollout)
+        losses = self.loss(rollout)
+        total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
+        if not torch.isfinite(total):
+            raise FloatingPointError(
+                f"non-finite loss ({float(total)}) at episode {self.episode}; stopped, the last good "
+                f"checkpoint {self.checkpoint_path} is kept")
+        self.optim.zero_grad()
+        total.backward()
+        grad_norm = torch.nn.utils.clip_grad_norm_(self.agent.parameters(),
+                                                   self.cfg.agent.loss.max_grad_norm)
+        self.optim.step()
+        means = trial_return.mean(0).tolist()
+        metrics = {f"train/trial{k + 1}_reward": v for k, v in enumerate(means)}
+        metrics.update({f"train/{k}": float(v.detach()) for k, v in losses.items()},
+                       **{"train/grad_norm": float(grad_norm)})
+        return metrics
+
+    def generation_event(self) -> dict:
+        candidates = self.pool.generate()
+        rollout = self._play(candidates, self._episode_seed(self.episode, stream=1), reuse=False)
+        scores = self.pool.score(rollout["next", "trial_return"][:, -1].cpu(), self.pool.replicas)
+        slots = self.pool.replace(None, candidates, scores, episode=self.episode)
+        return {"curriculum/replaced": len(slots), "curriculum/best_candidate": float(scores.max()),
+                "curriculum/pool_mean_score": float(torch.nan_to_num(self.pool.scores).mean())}
+
+    def evaluate(self) -> dict:
+        th = dict(self.cfg.thinking, mode=self.cfg.thinking.train_mode, rewards={}, blank=False)
+        result = evaluate(self.agent, self.env_cfg, th, self.cfg.train.eval_envs,
+                          seed=self._episode_seed(self.episode, stream=2), device=self.device)
+        metrics = {f"eval/trial{k + 1}_reward": v for k, v in enumerate(result["trial_reward"])}
+        metrics.update({f"eval/trial{k + 1}_door_open": v for k, v in enumerate(result["door_open"])})
+        return metrics
+
+    # -- checkpoints -----------------------------------------------------------
+    def signature(self) -> dict:
+        return {"hidden_size": self.agent.hidden_size, "n_tasks": self.pool.n_tasks,
+                "replicas": self.pool.replicas}
+
+    def save(self) -> None:
+        payload = {"episode": self.episode, "agent": self.agent.state_dict(),
+                   "optim": self.optim.state_dict(), "pool": self.pool.state_dict()}
+        save_checkpoint(self.checkpoint_path, payload, kind="agent_training", signature=self.signature())
+
+    def load(self) -> None:
+        state = load_checkpoint(self.checkpoint_path, "agent_training", self.signature())
+        self.agent.load_state_dict(state["agent"])
+        self.optim.load_state_dict(state["optim"])
+        self.pool.load_state_dict(state["pool"])
+        self.episode = state["episode"]
+
+    def step(self) -> dict:
+        """One training episode, preceded by a generation event when due; metrics to log."""
+        metrics = {}
+        if self.pool.generation_due(self.episode):
+            metrics.update(self.generation_event())
+        metrics.update(self.train_episode())
+        self.episode += 1
+        return metrics
+
+
+def train_agent(cfg, run_dir: str, logger, progress=None) -> AgentTrainer:
+    """Train (or resume) to ``cfg.train.episodes``, logging and checkpointing as configured."""
+    trainer = AgentTrainer(cfg, os.path.join(run_dir, "agent_training.pt"))
+    if cfg.resume and os.path.exists(trainer.checkpoint_path):
+        trainer.load()
+    train = cfg.train
+    while trainer.episode < train.episodes:
+        metrics = trainer.step()
+        done = trainer.episode
+        if done % train.eval_every == 0 or done == train.episodes:
+            metrics.update(trainer.evaluate())
+        if done % train.log_every == 0 or "eval/trial1_reward" in metrics:
+            logger.log(metrics, step=done)
+        if done % train.checkpoint_every == 0 or done == train.episodes:
+            trainer.save()
+        if progress is not None:
+            progress.update(1)
+            progress.set_postfix({k.split("/")[-1]: round(v, 2) for k, v in metrics.items()
+                                  if k.startswith("eval/") and math.isfinite(v)}, refresh=False)
+    return trainer

@@ -1,0 +1,64 @@
+"""Checkpoints written atomically (write to a temporary file, then rename).
+
+A checkpoint is a ``torch.save`` payload with a ``kind`` and a ``signature``
+(the sizes that must match to load it). Loading a truncated, corrupt or
+mismatched file raises ``CheckpointError`` with a one-line message naming the
+file, and never touches it.
+
+>>> import tempfile, os
+>>> path = os.path.join(tempfile.mkdtemp(), "ckpt.pt")
+>>> save_checkpoint(path, {"w": 1}, kind="agent", signature={"hidden": 8})
+>>> load_checkpoint(path, kind="agent", signature={"hidden": 8})["w"]
+1
+>>> load_checkpoint(path, kind="agent", signature={"hidden": 16})
+Traceback (most recent call last):
+...
+obelisk.train.checkpoint.CheckpointError: checkpoint ... was saved with hidden=8, this run needs hidden=16
+"""
+
+import os
+import tempfile
+
+import torch
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be used by this run."""
+
+
+def save_checkpoint(path: str, payload: dict, kind: str, signature: dict) -> None:
+    """Write ``payload`` to ``path`` atomically; a crash leaves the old file intact."""
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=".pt")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            torch.save({"kind": kind, "signature": signature, "payload": payload}, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+def load_checkpoint(path: str, kind: str, signature: dict | None = None) -> dict:
+    """Load what ``save_checkpoint`` wrote; CheckpointError if unusable."""
+    if not os.path.isfile(path):
+        raise CheckpointError(f"checkpoint {path} does not exist")
+    try:
+        data = torch.load(path, map_location="cpu", weights_only=False)
+    except Exception as err:  # torch raises many kinds on a truncated zip
+        raise CheckpointError(f"checkpoint {path} is truncated or corrupt "
+                              f"({type(err).__name__})") from None
+    if not isinstance(data, dict) or "payload" not in data:
+        raise CheckpointError(f"checkpoint {path} is not an Obelisk checkpoint")
+    if data.get("kind") != kind:
+        raise CheckpointError(f"checkpoint {path} holds a {data.get('kind')!r}, expected {kind!r}")
+    for key, want in (signature or {}).items():
+        have = data["signature"].get(key)
+        if have != want:
+            raise CheckpointError(f"checkpoint {path} was saved with {key}={have}, "
+                                  f"this run needs {key}={want}")
+    return data["payload"]

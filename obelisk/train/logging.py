@@ -1,0 +1,47 @@
+"""Run logging through TorchRL's loggers: CSV always (unless ``logger=none``), plus wandb or TensorBoard.
+
+wandb runs offline by default (``logger.mode=online`` to stream); the runs of
+one Hydra sweep share a wandb group, and the whole resolved config is logged.
+"""
+
+import os
+
+from torchrl.record.loggers import CSVLogger, TensorboardLogger, WandbLogger
+
+BACKENDS = ("wandb", "csv", "tensorboard", "none")
+
+
+class RunLogger:
+    """Fan ``log(metrics, step)`` out to the configured TorchRL loggers."""
+
+    def __init__(self, logger_cfg: dict, run_dir: str, config: dict, group: str, name: str):
+        backend = logger_cfg["backend"]
+        if backend not in BACKENDS:
+            raise ValueError(f"logger.backend={backend!r} is unknown; choose one of {', '.join(BACKENDS)}")
+        self.loggers, self.wandb = [], None
+        if logger_cfg.get("csv", backend == "csv"):
+            self.loggers.append(CSVLogger(exp_name="csv", log_dir=run_dir))
+        if backend == "wandb":
+            os.environ.setdefault("WANDB_SILENT", "true")
+            self.wandb = WandbLogger(exp_name=name, offline=logger_cfg.get("mode", "offline") != "online",
+                                     save_dir=run_dir, project=logger_cfg.get("project", "obelisk"),
+                                     group=group, config=config, log_env_packages=False)
+            self.loggers.append(self.wandb)
+        elif backend == "tensorboard":
+            self.loggers.append(TensorboardLogger(exp_name=name, log_dir=os.path.join(run_dir, "tb")))
+
+    def log(self, metrics: dict, step: int) -> None:
+        for logger in self.loggers:
+            for key, value in metrics.items():
+                if value is not None:
+                    logger.log_scalar(key, float(value), step=step)
+
+    def log_gif(self, key: str, path: str) -> None:
+        """A GIF file as wandb media (other backends keep only the file in the run directory)."""
+        if self.wandb is not None:
+            import wandb
+            self.wandb.experiment.log({key: wandb.Video(path, format="gif")})
+
+    def close(self) -> None:
+        if self.wandb is not None:
+            self.wandb.experiment.finish()
