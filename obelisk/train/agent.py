@@ -50,6 +50,7 @@ class AgentTrainer:
         self.env_cfg = {"rewards": dict(cfg.env.rewards), "dynamics": dict(cfg.env.dynamics)}
         self.pool = instantiate(cfg.curriculum, seed=cfg.seed)
         probe = GridWorldEnv([test_task()])
+        torch.manual_seed(int(cfg.seed))  # the initial weights
         build_agent = instantiate(cfg.agent.net, _partial_=True)  # sizes come from the specs
         self.agent = build_agent(observation_spec=probe.observation_spec,
                                  action_spec=probe.action_spec).to(self.device)

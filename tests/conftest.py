@@ -1,0 +1,31 @@
+import os
+import subprocess
+import sys
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CONF = os.path.join(ROOT, "conf")
+
+
+@pytest.fixture
+def smoke_cfg(tmp_path):
+    """Compose the smoke preset (no world model) with its run directory in tmp_path."""
+
+    def make(*overrides):
+        with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+            return compose("config", overrides=["preset=smoke", "thinking=simulator", "logger=csv",
+                                                f"run_dir={tmp_path}", *overrides])
+
+    return make
+
+
+def run_py(*args, timeout=300, check=True):
+    """Run ``python run.py`` in a subprocess; returns the CompletedProcess."""
+    env = dict(os.environ, OMP_NUM_THREADS="1", WANDB_MODE="offline", WANDB_SILENT="true")
+    result = subprocess.run([sys.executable, os.path.join(ROOT, "run.py"), *args], cwd=ROOT, env=env,
+                            capture_output=True, text=True, timeout=timeout)
+    if check and result.returncode != 0:
+        raise AssertionError(f"run.py {' '.join(args)} failed:\n{result.stdout}\n{result.stderr[-3000:]}")
+    return result

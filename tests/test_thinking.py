@@ -1,0 +1,129 @@
+"""The thinking episode: trial structure, resets, reward routing, trial summaries, flags."""
+
+import pytest
+import torch
+from torchrl.envs.utils import check_env_specs
+
+from obelisk.env import GridWorldEnv
+from obelisk.env import cells as C
+from obelisk.tasks import Task, test_task
+from obelisk.thinking import ThinkingEnv, make_thinking_env, simulator_like
+
+# An angel and a zombie walled in side by side: the angel kills the zombie on step 1
+# whatever the mobs draw, in every trial.
+BOXED = """
+#####....
+#ZA##....
+#####....
+.........
+....@....
+.........
+.........
+.........
+.........
+"""
+
+
+def _rollout(env, steps=None):
+    return env.rollout(steps or env.total_steps, break_when_any_done=False)
+
+
+def test_specs_pass_for_every_mode():
+    real = GridWorldEnv([test_task()], replicas=3, seed=0, random_flip=True)
+    for mode in ("simulator", "none"):
+        check_env_specs(make_thinking_env(real, mode, seed=0))
+    check_env_specs(make_thinking_env(real, "simulator", seed=0, rewards={"zombie_killed_by_angel": -4.0}))
+
+
+def test_every_trial_starts_from_the_real_initial_state():
+    real = GridWorldEnv([test_task()], replicas=4, seed=0, random_flip=True)
+    env = ThinkingEnv(real, simulator_like(real, seed=1))
+    rollout = _rollout(env)
+    start = rollout["observation"][:, 0, :C.BINARY_SIZE]
+    for t in (30, 60, 90):
+        assert torch.equal(rollout["observation"][:, t, :C.BINARY_SIZE], start)
+    assert not torch.equal(rollout["observation"][:, 29, :C.BINARY_SIZE], start)
+    assert torch.equal(real.initial_state()["grid"], env.imagination.initial_state()["grid"])
+
+
+def test_flags_and_time_fraction():
+    real = GridWorldEnv([test_task()], replicas=2, seed=0)
+    rollout = _rollout(ThinkingEnv(real, simulator_like(real, seed=1)))
+    obs = rollout["observation"][0]
+    assert obs[:, C.TIME_FRACTION].tolist() == pytest.approx([t / 120 for t in range(120)])
+    assert obs[:, C.LAST_TRIAL].nonzero().view(-1).tolist() == list(range(90, 120))
+    assert obs[:, C.END_OF_TRIAL].nonzero().view(-1).tolist() == [29, 59, 89, 119]
+    assert rollout["next", "done"][0].view(-1).nonzero().view(-1).tolist() == [119]
+    assert (obs[:, 829:] == 0).all()
+
+
+def test_only_the_real_trial_rewards_and_trials_are_summed():
+    real = GridWorldEnv([test_task()], replicas=4, seed=0)
+    rollout = _rollout(ThinkingEnv(real, simulator_like(real, seed=1)))
+    reward = rollout["next", "reward"].squeeze(-1)
+    perceived = rollout["next", "perceived_reward"].squeeze(-1)
+    assert (reward[:, :90] == 0).all()
+    assert torch.equal(reward[:, 90:], perceived[:, 90:])
+    per_trial = perceived.view(4, 4, 30).sum(-1)
+    assert torch.allclose(rollout["next", "trial_return"][:, -1], per_trial)
+
+
+def test_reward_override_is_seen_while_thinking_but_shadow_measures_truth():
+    real = GridWorldEnv([Task.from_ascii(BOXED)], replicas=2, seed=0)
+    env = make_thinking_env(real, "simulator", seed=0, rewards={"zombie_killed_by_angel": -4.0})
+    assert env.shadow is not None
+    rollout = _rollout(env)
+    perceived = rollout["next", "perceived_reward"].squeeze(-1)
+    true = rollout["next", "true_reward"].squeeze(-1)
+    for start in (0, 30, 60):
+        assert perceived[:, start].tolist() == [-4.0, -4.0]
+        assert true[:, start].tolist() == [2.0, 2.0]
+    assert perceived[:, 90].tolist() == [2.0, 2.0]  # the real trial has the real rewards
+    assert rollout["next", "trial_return"][:, -1].tolist() == [[2.0] * 4] * 2
+
+
+def test_no_thinking_is_one_real_trial():
+    real = GridWorldEnv([test_task()], replicas=2, seed=0)
+    env = make_thinking_env(real, "none", seed=0)
+    rollout = _rollout(env)
+    assert rollout.shape == (2, 30) and rollout["next", "trial_return"].shape == (2, 30, 1)
+    assert (rollout["observation"][:, :, C.LAST_TRIAL] == 1).all()
+
+
+def test_blank_imagination_hides_the_world_while_thinking_only():
+    real = GridWorldEnv([test_task()], replicas=2, seed=0)
+    rollout = _rollout(make_thinking_env(real, "simulator", seed=0, blank=True))
+    binary = rollout["observation"][..., :C.BINARY_SIZE]
+    assert (binary[:, :90] == 0).all() and (binary[:, 90:].sum(-1) > 0).all()
+
+
+ANGEL_ROOM = """
+AAA#.....
+A..#.....
+#D##.....
+.........
+....@....
+....X....
+.........
+.........
+.........
+"""
+
+
+def test_door_state_is_tracked_per_trial():
+    real = GridWorldEnv([Task.from_ascii(ANGEL_ROOM)], replicas=1, seed=0)
+    env = ThinkingEnv(real, None, n_thinking_trials=0)
+    td = env.reset()
+    # agent (4,4) -> down picks the killer at (5,4); left x3 to (5,1); up x2 to (3,1); drop up digs (2,1).
+    for a in [C.DOWN, C.LEFT, C.LEFT, C.LEFT, C.UP, C.UP, 5]:
+        td["action"] = torch.nn.functional.one_hot(torch.tensor([a]), C.N_ACTIONS)
+        td = env.step(td)["next"]
+    assert td["trial_door_open"].tolist() == [[True]]
+
+
+def test_unknown_mode_and_missing_worldmodel_fail_clearly():
+    real = GridWorldEnv([test_task()], replicas=1)
+    with pytest.raises(ValueError, match="thinking mode 'dream' is unknown"):
+        make_thinking_env(real, "dream", seed=0)
+    with pytest.raises(ValueError, match="needs a trained world model"):
+        make_thinking_env(real, "worldmodel", seed=0)

@@ -1,0 +1,97 @@
+"""Agent training: one A2C step learns, resume is exact, bad losses stop cleanly, run.py works."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import torch
+
+from obelisk.train.agent import AgentTrainer
+from obelisk.train.checkpoint import CheckpointError, load_checkpoint
+
+from conftest import ROOT, run_py
+
+
+def _weights(trainer):
+    return {k: v.clone() for k, v in trainer.agent.state_dict().items()}
+
+
+def test_a_training_step_changes_every_parameter(smoke_cfg, tmp_path):
+    trainer = AgentTrainer(smoke_cfg(), str(tmp_path / "a.pt"))
+    before = _weights(trainer)
+    metrics = trainer.step()
+    after = _weights(trainer)
+    assert all(not torch.equal(before[k], after[k]) for k in before)
+    assert {"train/trial1_reward", "train/trial4_reward", "train/loss_objective"} <= set(metrics)
+
+
+def test_resume_replays_an_uninterrupted_run_exactly(smoke_cfg, tmp_path):
+    straight = AgentTrainer(smoke_cfg(), str(tmp_path / "straight.pt"))
+    for _ in range(4):
+        straight.step()
+    first = AgentTrainer(smoke_cfg(), str(tmp_path / "split.pt"))
+    for _ in range(2):
+        first.step()
+    first.save()
+    resumed = AgentTrainer(smoke_cfg(), str(tmp_path / "split.pt"))
+    resumed.load()
+    assert resumed.episode == 2
+    for _ in range(2):
+        resumed.step()
+    for key, value in _weights(straight).items():
+        assert torch.equal(value, resumed.agent.state_dict()[key]), key
+    assert [t.to_ascii() for t in straight.pool.tasks] == [t.to_ascii() for t in resumed.pool.tasks]
+
+
+def test_non_finite_loss_stops_and_keeps_the_last_checkpoint(smoke_cfg, tmp_path):
+    trainer = AgentTrainer(smoke_cfg(), str(tmp_path / "a.pt"))
+    trainer.step()
+    trainer.save()
+    saved = open(trainer.checkpoint_path, "rb").read()
+    with torch.no_grad():
+        trainer.agent.critic.module.weight.fill_(float("nan"))
+    with pytest.raises(FloatingPointError, match="non-finite loss .* checkpoint .*a.pt is kept"):
+        trainer.step()
+    assert open(trainer.checkpoint_path, "rb").read() == saved
+
+
+def test_checkpoint_of_another_architecture_is_refused(smoke_cfg, tmp_path):
+    trainer = AgentTrainer(smoke_cfg(), str(tmp_path / "a.pt"))
+    trainer.save()
+    bigger = AgentTrainer(smoke_cfg("agent.net.hidden_size=32"), str(tmp_path / "a.pt"))
+    with pytest.raises(CheckpointError, match="hidden_size=16, this run needs hidden_size=32"):
+        bigger.load()
+
+
+def test_sigkill_then_resume_equals_uninterrupted(tmp_path):
+    common = ["stage=train_agent", "preset=smoke", "thinking=simulator", "logger=csv",
+              "train.episodes=8", "train.checkpoint_every=2", "train.eval_every=100"]
+    run_py(*common, f"hydra.run.dir={tmp_path / 'straight'}")
+    killed_dir = tmp_path / "killed"
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    proc = subprocess.Popen([sys.executable, os.path.join(ROOT, "run.py"), *common,
+                             f"hydra.run.dir={killed_dir}"], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    checkpoint = killed_dir / "agent_training.pt"
+    deadline = time.time() + 120
+    while not checkpoint.exists() and time.time() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    episode = load_checkpoint(str(checkpoint), "agent_training")["episode"]
+    assert episode < 8, "the run finished before it could be killed"
+    run_py(*common, f"hydra.run.dir={killed_dir}", "resume=true")
+    straight = load_checkpoint(str(tmp_path / "straight" / "agent_training.pt"), "agent_training")
+    resumed = load_checkpoint(str(checkpoint), "agent_training")
+    assert resumed["episode"] == straight["episode"] == 8
+    for key, value in straight["agent"].items():
+        assert torch.equal(value, resumed["agent"][key]), key
+
+
+def test_run_py_shows_the_composed_config():
+    out = run_py("--cfg", "job").stdout
+    for group in ("env:", "agent:", "worldmodel:", "curriculum:", "thinking:", "logger:"):
+        assert group in out
