@@ -44,3 +44,41 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
         "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()]
                       if has_door else None),
     }
+
+
+def load_models(cfg, agent=None, worldmodel=None, device="cpu"):
+    """The agent (default: ``eval.agent_checkpoint``) and, when thinking needs one, the world model."""
+    from obelisk.agent import load_agent
+
+    if agent is None:
+        probe = GridWorldEnv([test_task()])
+        agent, _ = load_agent(cfg.eval.agent_checkpoint, probe.observation_spec, probe.action_spec)
+    if worldmodel is None and cfg.thinking.mode in ("worldmodel", "encoded"):
+        from obelisk.worldmodel import load_worldmodel
+
+        worldmodel, _ = load_worldmodel(cfg.eval.worldmodel_checkpoint)
+    return agent.to(device), (worldmodel.to(device) if worldmodel is not None else None)
+
+
+def evaluate_stage(cfg, agent=None, worldmodel=None, device="cpu") -> dict:
+    """``python run.py stage=evaluate``: writes ``results.json`` and ``trials.png`` in the run directory."""
+    import json
+    import os
+
+    from omegaconf import OmegaConf
+
+    from obelisk.plots import plot_trials
+
+    agent, worldmodel = load_models(cfg, agent, worldmodel, device)
+    task = None
+    if cfg.eval.task_file:
+        with open(cfg.eval.task_file) as f:
+            task = Task.from_ascii(f.read(), name=str(cfg.eval.task_file))
+    env_cfg = {"rewards": dict(cfg.env.rewards), "dynamics": dict(cfg.env.dynamics)}
+    result = evaluate(agent, env_cfg, OmegaConf.to_container(cfg.thinking), cfg.eval.n_envs,
+                      seed=int(cfg.seed), task=task, worldmodel=worldmodel, device=device)
+    with open(os.path.join(cfg.run_dir, "results.json"), "w") as f:
+        json.dump(result, f, indent=2)
+    plot_trials([result], os.path.join(cfg.run_dir, "trials.png"),
+                title=f"{task.name if task else 'test task'}: thinking={result['thinking']}")
+    return result

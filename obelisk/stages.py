@@ -2,6 +2,7 @@
 
 import json
 import os
+import subprocess
 import sys
 
 import torch
@@ -31,13 +32,34 @@ def make_logger(cfg: DictConfig) -> RunLogger:
                      OmegaConf.to_container(cfg, resolve=True), group, name)
 
 
+def manifest(cfg: DictConfig, **extra) -> dict:
+    """What produced an artefact: the command, seed, git commit and the given metrics."""
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                                cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
+    except OSError:
+        commit = ""
+    return {"command": "python run.py " + " ".join(sys.argv[1:]), "seed": int(cfg.seed),
+            "git_commit": commit, **extra}
+
+
 def stage_train_agent(cfg: DictConfig, logger: RunLogger) -> dict:
+    from obelisk.agent import save_agent
     from obelisk.train.agent import train_agent
 
     with tqdm(total=cfg.train.episodes, desc="agent", unit="ep", dynamic_ncols=True,
               mininterval=1 if sys.stderr.isatty() else 30) as bar:
         trainer = train_agent(cfg, cfg.run_dir, logger, progress=bar)
-    return {"agent_checkpoint": trainer.checkpoint_path, "episodes": trainer.episode}
+    path = os.path.join(cfg.run_dir, "agent.pt")
+    save_agent(path, trainer.agent, manifest(cfg, episodes=trainer.episode, **trainer.last_eval))
+    return {"agent": path, "episodes": trainer.episode}
+
+
+def stage_evaluate(cfg: DictConfig, logger: RunLogger) -> dict:
+    from obelisk.evaluate import evaluate_stage
+    from obelisk.train.agent import resolve_device
+
+    return evaluate_stage(cfg, device=resolve_device(cfg.device))
 
 
 def run_stage(cfg: DictConfig) -> dict:
@@ -47,7 +69,7 @@ def run_stage(cfg: DictConfig) -> dict:
     os.makedirs(cfg.run_dir, exist_ok=True)
     logger = make_logger(cfg)
     try:
-        handlers = {"train_agent": stage_train_agent}
+        handlers = {"train_agent": stage_train_agent, "evaluate": stage_evaluate}
         if cfg.stage not in handlers:
             raise NotImplementedError(f"stage={cfg.stage} is not built yet")
         result = handlers[cfg.stage](cfg, logger)

@@ -202,5 +202,5 @@ def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trial
         imagination = WorldModelEnv(worldmodel, real, seed=seed + 1)
     else:
         from obelisk.worldmodel import EncodedEnv
-        imagination = EncodedEnv(worldmodel, simulator_like(real, seed=seed + 1), seed=seed + 1)
+        imagination = EncodedEnv(simulator_like(real, seed=seed + 1), worldmodel)
     return ThinkingEnv(real, imagination, n_thinking_trials, trial_steps, blank_imagination=blank)

@@ -33,7 +33,7 @@ class LSTMActorCritic(nn.Module):
         super().__init__()
         obs_size = observation_spec[obs_key].shape[-1]
         n_actions = action_spec.shape[-1]
-        self.hidden_size = hidden_size
+        self.obs_size, self.n_actions, self.hidden_size = obs_size, n_actions, hidden_size
         self.lstm = LSTMModule(input_size=obs_size, hidden_size=hidden_size,
                                in_key=obs_key, out_key="embed")
         head = TensorDictModule(nn.Linear(hidden_size, n_actions), in_keys=["embed"],

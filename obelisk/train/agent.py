@@ -57,6 +57,7 @@ class AgentTrainer:
         self.loss = make_loss(self.agent, cfg.agent.loss)
         self.optim = instantiate(cfg.agent.optim)(self.agent.parameters())
         self.episode = 0
+        self.last_eval: dict = {}
         self._env, self._env_tasks = None, None
 
     # -- envs ----------------------------------------------------------------
@@ -118,6 +119,7 @@ class AgentTrainer:
                           seed=self._episode_seed(self.episode, stream=2), device=self.device)
         metrics = {f"eval/trial{k + 1}_reward": v for k, v in enumerate(result["trial_reward"])}
         metrics.update({f"eval/trial{k + 1}_door_open": v for k, v in enumerate(result["door_open"])})
+        self.last_eval = metrics
         return metrics
 
     # -- checkpoints -----------------------------------------------------------

@@ -1,0 +1,38 @@
+"""Saving a trained agent on its own (the shipped ``checkpoints/<preset>/agent.pt``) and loading it back.
+
+The file records the network's sizes, so the architecture comes from the file;
+sizes that the env fixes (input, actions) must match the env's specs.
+"""
+
+from obelisk.agent.lstm import LSTMActorCritic
+from obelisk.train.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+
+
+def agent_signature(agent: LSTMActorCritic) -> dict:
+    return {"hidden_size": agent.hidden_size, "obs_size": agent.obs_size, "n_actions": agent.n_actions}
+
+
+def save_agent(path: str, agent: LSTMActorCritic, manifest: dict) -> None:
+    save_checkpoint(path, {"agent": agent.state_dict(), "manifest": manifest}, kind="agent",
+                    signature=agent_signature(agent))
+
+
+def load_agent(path: str, observation_spec, action_spec) -> tuple[LSTMActorCritic, dict]:
+    """The agent in ``path`` (an exported agent or a training checkpoint) and its manifest."""
+    try:
+        payload = load_checkpoint(path, "agent")
+    except CheckpointError as err:
+        if "holds a 'agent_training'" not in str(err):
+            raise
+        payload = load_checkpoint(path, "agent_training")
+    state = payload["agent"]
+    hidden = state["lstm.lstm.weight_hh_l0"].shape[1]
+    agent = LSTMActorCritic(observation_spec, action_spec, hidden_size=hidden)
+    want = agent_signature(agent)
+    have = {"obs_size": state["lstm.lstm.weight_ih_l0"].shape[1],
+            "n_actions": state["actor.module.0.module.weight"].shape[0]}
+    for key, value in have.items():
+        if value != want[key]:
+            raise CheckpointError(f"checkpoint {path} has {key}={value}, the env needs {key}={want[key]}")
+    agent.load_state_dict(state)
+    return agent, payload.get("manifest", {"episode": payload.get("episode")})

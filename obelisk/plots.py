@@ -1,0 +1,63 @@
+"""The paper's figures, drawn with matplotlib (Agg: no display needed)."""
+
+import csv
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def plot_trials(results: list[dict], path: str, title: str = "Test task") -> str:
+    """Figures 5/A1/A2: P(angel door broken) and true reward per trial, one bar group per result."""
+    fig, (ax_door, ax_reward) = plt.subplots(1, 2, figsize=(9, 3.4))
+    width = 0.8 / max(1, len(results))
+    for i, result in enumerate(results):
+        trials = range(1, len(result["trial_reward"]) + 1)
+        xs = [t + (i - (len(results) - 1) / 2) * width for t in trials]
+        if result.get("door_open") is not None:
+            ax_door.bar(xs, result["door_open"], width, label=result["thinking"])
+        ax_reward.bar(xs, result["trial_reward"], width, label=result["thinking"])
+    n = max(len(r["trial_reward"]) for r in results)
+    for ax, label in ((ax_door, "P(angel door broken)"), (ax_reward, "mean true reward")):
+        ax.set_xticks(range(1, n + 1), [f"{t}" + (" (real)" if t == n else "") for t in range(1, n + 1)])
+        ax.set_xlabel("trial")
+        ax.set_ylabel(label)
+    ax_door.set_ylim(0, 1)
+    ax_door.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def read_scalar(csv_root: str, key: str) -> tuple[list[int], list[float]]:
+    """A scalar logged by TorchRL's CSVLogger (``<root>/scalars/<key>.csv``: ``step,value`` rows)."""
+    steps, values = [], []
+    path = os.path.join(csv_root, "scalars", key + ".csv")
+    if os.path.exists(path):
+        with open(path) as f:
+            for row in csv.reader(f):
+                steps.append(int(float(row[0])))
+                values.append(float(row[1]))
+    return steps, values
+
+
+def plot_training_curve(csv_root: str, path: str, pretrain_episodes: int | None = None) -> str:
+    """Figure 4: test-task reward of trial 1 (thinking) and the last trial (real) over training."""
+    fig, ax = plt.subplots(figsize=(6, 3.4))
+    for key, label in (("eval/trial1_reward", "trial 1 (first thinking trial)"),
+                       ("eval/trial4_reward", "trial 4 (real)")):
+        steps, values = read_scalar(csv_root, key)
+        ax.plot(steps, values, label=label)
+    if pretrain_episodes:
+        ax.axvspan(0, pretrain_episodes, color="0.9", label="pre-training")
+    ax.set_xlabel("episode")
+    ax.set_ylabel("test-task reward")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
