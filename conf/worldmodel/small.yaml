@@ -1,0 +1,19 @@
+# The cpu preset's world model: SMALLER than the paper's (hidden 800/500) so that it trains
+# on a few CPU cores; the latent stays the paper's 12 bits (4096 latents).
+defaults:
+  - default
+  - _self_
+sizes:
+  hidden_autoencoder: 256
+  hidden_predictor: 256
+  latent_bits: 12
+autoencoder:
+  steps: 6000
+  batch_size: 256
+predictor:
+  steps: 4000
+  batch_size: 32
+data:
+  autoencoder_episodes: 2000
+  predictor_episodes: 2000
+  eval_episodes: 256

@@ -1,0 +1,163 @@
+"""Training and evaluating the world model: E and D first, then P on E's latents.
+
+Losses (paper, appendix "World model"): E/D minimise the mean squared error of
+``sigmoid(obs logits)`` against the true next binary obs (mean over bits) plus
+``reward_weight`` times the reward's squared error (default 1: "MSE on both", each its own
+mean). P minimises the cross-entropy of its logits against the integer latent E gives the
+true transition (``bits_to_index``), over whole trials with its LSTM state zeroed at each
+trial start. E is frozen while P trains.
+
+>>> from obelisk.env import GridWorldEnv
+>>> from obelisk.tasks import Task
+>>> from obelisk.worldmodel.data import collect_transitions
+>>> env = GridWorldEnv([Task.from_ascii("@.C.T....\\n" + ".........\\n" * 8)], replicas=4, max_steps=5)
+>>> data = collect_transitions(env, None, 8, withheld=None)
+>>> model = WorldModel(16, 16, latent_bits=4)
+>>> _ = train_autoencoder(model, data, steps=2, lr=1e-3, batch_size=8)
+>>> _ = train_predictor(model, data, steps=2, lr=1e-3, batch_size=2)
+>>> sorted(evaluate_worldmodel(model, data))[:3]
+['baseline_copy_bit_error_rate', 'bit_error_rate', 'exact_match']
+"""
+
+import math
+from collections.abc import Callable
+
+import torch
+from torch.nn import functional as F
+
+from obelisk.worldmodel.data import TrialData
+from obelisk.worldmodel.nets import WorldModel, bits_to_index
+
+LogFn = Callable[[int, dict], None]
+
+
+def _device(model: torch.nn.Module) -> torch.device:
+    return next(model.parameters()).device
+
+
+def autoencoder_loss(model: WorldModel, obs, action, reward, next_obs, reward_weight: float = 1.0):
+    """``(loss, {"obs_mse", "reward_mse"})`` of D(s, a, E(s, a, r, s')) on a batch."""
+    obs_logits, reward_hat, _ = model.autoencode(obs, action, reward, next_obs)
+    obs_mse = F.mse_loss(torch.sigmoid(obs_logits), next_obs)
+    reward_mse = F.mse_loss(reward_hat, reward)
+    return obs_mse + reward_weight * reward_mse, {"obs_mse": obs_mse.item(),
+                                                  "reward_mse": reward_mse.item()}
+
+
+def train_autoencoder(model: WorldModel, data: TrialData, steps: int, lr: float, batch_size: int,
+                      reward_weight: float = 1.0, seed: int = 0, log_every: int = 0,
+                      log: LogFn | None = None) -> list[dict]:
+    """Adam on E and D over uniformly drawn transitions. Returns the logged losses."""
+    device, steps_per_trial = _device(model), data.trial_steps
+    params = [*model.encoder.parameters(), *model.decoder.parameters()]
+    optimiser = torch.optim.Adam(params, lr=lr)
+    generator = torch.Generator().manual_seed(seed)
+    model.train()
+    history = []
+    for step in range(1, steps + 1):
+        flat = torch.randint(data.n_transitions, (batch_size,), generator=generator)
+        batch = data.transitions(flat // steps_per_trial, flat % steps_per_trial, device)
+        loss, parts = autoencoder_loss(model, *batch, reward_weight=reward_weight)
+        optimiser.zero_grad(set_to_none=True)
+        loss.backward()
+        optimiser.step()
+        if log_every and (step % log_every == 0 or step == steps):
+            history.append({"step": step, "loss": loss.item(), **parts})
+            if log is not None:
+                log(step, history[-1])
+    model.eval()
+    return history
+
+
+@torch.no_grad()
+def latent_targets(model: WorldModel, data: TrialData, chunk_trials: int = 256) -> torch.Tensor:
+    """E's integer latent of every transition, ``[n, L]`` int64 (P's targets), on the data's device.
+
+    E runs in ``eval()`` mode (its batch norm's running statistics), as in the envs.
+    """
+    was_training = model.encoder.training
+    model.encoder.eval()
+    out = []
+    for start in range(0, len(data), chunk_trials):
+        obs, action, reward = data.trials(torch.arange(start, min(start + chunk_trials, len(data))),
+                                          _device(model))
+        out.append(model.latent_index(obs[:, :-1], action, reward, obs[:, 1:]).to(data.obs.device))
+    model.encoder.train(was_training)
+    return torch.cat(out)
+
+
+def train_predictor(model: WorldModel, data: TrialData, steps: int, lr: float, batch_size: int,
+                    grad_clip: float = 1.0, seed: int = 0, log_every: int = 0,
+                    log: LogFn | None = None, targets: torch.Tensor | None = None) -> list[dict]:
+    """Adam on P alone, on ``batch_size`` whole trials a step, against E's latents."""
+    device = _device(model)
+    targets = latent_targets(model, data) if targets is None else targets
+    optimiser = torch.optim.Adam(model.predictor.parameters(), lr=lr)
+    generator = torch.Generator().manual_seed(seed)
+    model.predictor.train()
+    history = []
+    for step in range(1, steps + 1):
+        index = torch.randint(len(data), (batch_size,), generator=generator)
+        obs, action, _ = data.trials(index, device)
+        logits, _ = model.predictor(obs[:, :-1], model.one_hot(action))  # zero state: trial start
+        loss = F.cross_entropy(logits.flatten(0, 1), targets[index].to(device).flatten())
+        optimiser.zero_grad(set_to_none=True)
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(model.predictor.parameters(), grad_clip)
+        optimiser.step()
+        if log_every and (step % log_every == 0 or step == steps):
+            history.append({"step": step, "cross_entropy": loss.item()})
+            if log is not None:
+                log(step, history[-1])
+    model.predictor.eval()
+    return history
+
+
+@torch.no_grad()
+def _chunk_sums(model: WorldModel, obs, action, reward) -> dict:
+    """Sums over one chunk of whole trials of every quantity ``evaluate_worldmodel`` averages."""
+    s, s_next = obs[:, :-1], obs[:, 1:]
+    obs_logits, reward_hat, latent = model.autoencode(s, action, reward, s_next)
+    wrong = (obs_logits > 0).float() != s_next
+    target = bits_to_index(latent)
+    logits, _ = model.predictor(s, model.one_hot(action))
+    top1 = logits.argmax(-1)
+    predicted_obs, _ = model.decode_index(s, action, top1)
+    return {"bit_errors": wrong.sum().item(), "exact": (~wrong.any(-1)).sum().item(),
+            "reward_abs": (reward_hat.clamp(-10.0, 10.0) - reward).abs().sum().item(),
+            "copy_errors": (s != s_next).sum().item(),
+            "ce": F.cross_entropy(logits.flatten(0, 1), target.flatten(), reduction="sum").item(),
+            "top1": (top1 == target).sum().item(),
+            "predicted_bit_errors": (predicted_obs != s_next).sum().item(),
+            "latents": torch.unique(target)}
+
+
+@torch.no_grad()
+def evaluate_worldmodel(model: WorldModel, data: TrialData, chunk_trials: int = 256) -> dict:
+    """Metrics on held-out trials (teacher-forced, one step ahead).
+
+    bit_error_rate, exact_match (transitions with no wrong bit), reward_mae: of D(s, a,
+    E(s, a, r, s')) binarised, against the truth; baseline_copy_bit_error_rate: predicting
+    s' = s. predictor_cross_entropy (nats), predictor_top1, predictor_perplexity: P against E's
+    latent; predicted_bit_error_rate: D with P's most likely latent. latents_used: distinct
+    latents E gives the data.
+    """
+    was_training = model.training
+    model.eval()
+    totals, latents = {}, []
+    for start in range(0, len(data), chunk_trials):
+        chunk = data.trials(torch.arange(start, min(start + chunk_trials, len(data))), _device(model))
+        sums = _chunk_sums(model, *chunk)
+        latents.append(sums.pop("latents"))
+        for key, value in sums.items():
+            totals[key] = totals.get(key, 0.0) + value
+    n, bits = data.n_transitions, data.obs.shape[-1]
+    model.train(was_training)
+    ce = totals["ce"] / n
+    return {"bit_error_rate": totals["bit_errors"] / (n * bits), "exact_match": totals["exact"] / n,
+            "reward_mae": totals["reward_abs"] / n,
+            "baseline_copy_bit_error_rate": totals["copy_errors"] / (n * bits),
+            "predictor_cross_entropy": ce, "predictor_top1": totals["top1"] / n,
+            "predictor_perplexity": math.exp(min(ce, 50.0)),
+            "predicted_bit_error_rate": totals["predicted_bit_errors"] / (n * bits),
+            "latents_used": int(torch.unique(torch.cat(latents)).numel())}

@@ -1,0 +1,198 @@
+"""The world model: nets, the two imagined envs, data, training and checkpoints (tiny sizes)."""
+
+import pytest
+import torch
+from tensordict import TensorDict
+from torchrl.envs.utils import check_env_specs
+
+from obelisk.env import INIT_STATE, GridWorldEnv, WithheldTaskError
+from obelisk.env import cells as C
+from obelisk.tasks import Task, test_task
+from obelisk.worldmodel import (EncodedEnv, WorldModel, WorldModelEnv, bits_to_index,
+                                collect_transitions, evaluate_worldmodel, index_to_bits,
+                                load_worldmodel, save_worldmodel, train_autoencoder)
+from obelisk.worldmodel.data import check_no_withheld
+
+WITHHELD = ("zombie", "angel", "killer")
+SMALL_MAP = """\
+#########
+#@..C...#
+#.......#
+#..T..P.#
+#.......#
+#....C..#
+#.T.....#
+#.......#
+#########
+"""
+
+
+@pytest.fixture(autouse=True)
+def one_thread():
+    """Tiny matmuls gain nothing from threads, and on shared cores they lose a lot."""
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)
+
+
+def tiny_model(bits: int = 4) -> WorldModel:
+    torch.manual_seed(0)
+    return WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=bits)
+
+
+def test_straight_through_gradient_reaches_the_encoder():
+    model = tiny_model()
+    s, s_next = torch.rand(5, 816).round(), torch.rand(5, 816).round()
+    action, reward = torch.randint(9, (5,)), torch.randn(5)
+    latent = model.encoder(s, model.one_hot(action), reward, s_next)
+    assert set(latent.unique().tolist()) <= {0.0, 1.0}  # forward value is the binary l
+    obs_logits, reward_hat, _ = model.autoencode(s, action, reward, s_next)
+    (obs_logits.sum() + reward_hat.sum()).backward()
+    grad = model.encoder.bottleneck.weight.grad
+    assert grad is not None and grad.abs().sum() > 0
+
+
+def test_latent_index_bits_round_trip():
+    index = torch.arange(4096)
+    bits = index_to_bits(index, 12)
+    assert bits.shape == (4096, 12)
+    assert torch.equal(bits_to_index(bits), index)
+    assert bits[1].tolist() == [1.0] + [0.0] * 11  # unit 0 is the least significant bit
+
+
+def test_worldmodel_env_specs_equal_the_simulators():
+    sim = GridWorldEnv([test_task()], replicas=3)
+    env = WorldModelEnv(tiny_model(), like=sim)
+    check_env_specs(env)
+    assert env.output_spec == sim.output_spec
+    assert env.input_spec == sim.input_spec
+    assert env.batch_locked and env.batch_size == sim.batch_size
+
+
+def test_reset_with_init_state_gives_the_true_observation():
+    sim = GridWorldEnv([test_task()], replicas=4, random_flip=True, seed=1)
+    sim.reset()
+    env = WorldModelEnv(tiny_model(), like=GridWorldEnv([test_task()], replicas=4))
+    env.rollout(4)  # some imagined steps first: reset must forget them
+    td = env.reset(TensorDict({INIT_STATE: sim.initial_state()}, batch_size=[4]))
+    truth = sim.reset(TensorDict({INIT_STATE: sim.initial_state()}, batch_size=[4]))
+    assert torch.equal(td["binary_obs"], truth["binary_obs"])
+    assert torch.equal(td["observation"], truth["observation"])
+    assert not env.angel_door_open().any() and env.has_angel_door().all()
+
+
+def test_worldmodel_env_is_deterministic_under_seed():
+    sim = GridWorldEnv([test_task()], replicas=4)
+    model = tiny_model()
+    actions = torch.nn.functional.one_hot(torch.randint(9, (6, 4)), 9).bool()
+
+    def play(seed):
+        env = WorldModelEnv(model, like=sim, seed=seed)
+        env.reset()
+        return torch.stack([env.step(TensorDict({"action": a}, batch_size=[4]))["next", "observation"]
+                            for a in actions])
+
+    assert torch.equal(play(3), play(3))
+    assert not torch.equal(play(3), play(4))
+
+
+def test_encoded_env_passes_check_env_specs():
+    sim = GridWorldEnv([test_task()], replicas=2)
+    env = EncodedEnv(sim, tiny_model())
+    check_env_specs(env)
+    assert env.output_spec == sim.output_spec
+    td = env.reset(TensorDict({INIT_STATE: sim.initial_state()}, batch_size=[2]))
+    assert torch.equal(td["binary_obs"], sim.reset()["binary_obs"])
+
+
+def test_collection_refuses_the_withheld_combination():
+    env = GridWorldEnv([test_task()], replicas=2, max_steps=3)  # the test task: Z + A + X
+    with pytest.raises(WithheldTaskError):
+        collect_transitions(env, None, 2, withheld=WITHHELD)
+    data = collect_transitions(env, None, 2, withheld=None)  # out-of-distribution evaluation
+    assert data.obs.shape == (2, 4, 816)
+    carried_killer_only = torch.zeros(1, 816)
+    carried_killer_only[0, 810 + 3] = 1.0  # the killer, carried, still counts as present
+    check_no_withheld(carried_killer_only, WITHHELD)
+
+
+def test_autoencoder_training_reduces_the_bit_error_rate():
+    env = GridWorldEnv([Task.from_ascii(SMALL_MAP)], replicas=32, max_steps=10, seed=0)
+    torch.manual_seed(0)
+    train, held_out = (collect_transitions(env, None, n, withheld=WITHHELD) for n in (64, 32))
+    model = tiny_model()
+    before = evaluate_worldmodel(model, held_out)
+    train_autoencoder(model, train, steps=300, lr=3e-3, batch_size=64)
+    after = evaluate_worldmodel(model, held_out)
+    assert after["bit_error_rate"] < 0.5 * before["bit_error_rate"]
+    assert after["bit_error_rate"] < 0.02
+    assert after["reward_mae"] < before["reward_mae"]
+
+
+def test_checkpoint_round_trip_and_truncation(tmp_path):
+    model = tiny_model()
+    path = tmp_path / "wm.pt"
+    save_worldmodel(str(path), model, {"note": "tiny"})
+    loaded, meta = load_worldmodel(str(path), sizes=model.sizes)
+    assert meta == {"note": "tiny"}
+    for key, value in model.state_dict().items():
+        assert torch.equal(value, loaded.state_dict()[key])
+    with pytest.raises(ValueError, match="sizes do not match") as info:
+        load_worldmodel(str(path), sizes={"hidden_autoencoder": 800})
+    assert "\n" not in str(info.value) and str(path) in str(info.value)
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    with pytest.raises(ValueError, match="truncated or corrupt") as info:
+        load_worldmodel(str(path))
+    assert "\n" not in str(info.value) and str(path) in str(info.value)
+
+
+def test_imagined_door_state_reads_the_predicted_diggable_plane():
+    sim = GridWorldEnv([test_task()], replicas=2)
+    env = WorldModelEnv(tiny_model(), like=sim)
+    start = sim.initial_state()
+    door = start["doors"][0].nonzero()[0]
+    start["grid"][0, door[0], door[1]] = 0  # env 0's door already dug
+    env.reset(TensorDict({INIT_STATE: start}, batch_size=[2]))
+    assert env.angel_door_open().tolist() == [True, False]
+
+
+def test_partial_reset_keeps_the_other_envs():
+    sim = GridWorldEnv([test_task()], replicas=2)
+    env = WorldModelEnv(tiny_model(), like=sim, seed=0)
+    td = env.rand_step(env.reset())
+    mask = torch.tensor([[True], [False]])
+    td = env.reset(TensorDict({INIT_STATE: sim.initial_state(), "_reset": mask}, batch_size=[2]))
+    assert torch.equal(td["binary_obs"][0], sim.reset()["binary_obs"][0])
+    time = env.rand_step(td)["next", "observation"][:, C.TIME_FRACTION] * env.max_steps
+    assert time.round().tolist() == [1.0, 2.0]  # env 1 went on from its step 1
+
+
+def test_encoded_env_can_show_the_simulators_reward():
+    twin = GridWorldEnv([test_task()], replicas=4, seed=5)
+    env = EncodedEnv(GridWorldEnv([test_task()], replicas=4, seed=5), tiny_model(),
+                     decoded_reward=False)
+    env.reset(), twin.reset()
+    for _ in range(5):
+        action = torch.nn.functional.one_hot(torch.randint(9, (4,)), 9).bool()
+        td = TensorDict({"action": action}, batch_size=[4])
+        shown, truth = env.step(td.clone())["next"], twin.step(td.clone())["next"]
+        assert torch.equal(shown["reward"], truth["reward"])
+        assert torch.equal(shown["observation"][:, 816:], truth["observation"][:, 816:])
+    assert torch.equal(env.world.grid, twin.world.grid)
+
+
+def test_collection_with_a_policy_module_splits_trials():
+    from tensordict.nn import TensorDictModule
+
+    class AlwaysRight(torch.nn.Module):
+        def forward(self, observation):
+            return torch.nn.functional.one_hot(torch.full(observation.shape[:-1], 4), 9).bool()
+
+    policy = TensorDictModule(AlwaysRight(), in_keys=["observation"], out_keys=["action"])
+    env = GridWorldEnv([Task.from_ascii(SMALL_MAP)], replicas=3, max_steps=6)
+    data = collect_transitions(env, policy, 5, withheld=WITHHELD, trial_steps=3)
+    assert data.obs.shape == (10, 4, 816) and (data.action == 4).all()
+    assert data.episode.tolist() == [0, 0, 1, 1, 2, 2, 3, 3, 4, 4]
+    assert data.trial.tolist() == [0, 1] * 5
+    assert torch.equal(data.obs[0, -1], data.obs[1, 0])  # trial 1 goes on from trial 0
