@@ -61,3 +61,45 @@ def plot_training_curve(csv_root: str, path: str, pretrain_episodes: int | None 
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
+
+
+# One colour per cell code (empty, agent, zombie, cow, angel, stone, diggable, pickable,
+# killer, fruit tree, empty tree).
+CELL_COLOURS = ["#ffffff", "#1f77b4", "#2ca02c", "#8c564b", "#e377c2", "#7f7f7f", "#c49c94",
+                "#bcbd22", "#d62728", "#17becf", "#9edae5"]
+
+
+def animate_trials(recorder, n_thinking: int, path: str, fps: int = 3) -> str:
+    """An animated GIF: trials side by side; imagined trials show imagination (top) and truth (bottom)."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+    from matplotlib.colors import ListedColormap
+
+    cmap = ListedColormap(CELL_COLOURS)
+    n_trials = len(recorder.seen)
+    fig, axes = plt.subplots(2, n_trials, figsize=(2.2 * n_trials, 4.6), squeeze=False)
+    images = []
+    for k in range(n_trials):
+        for row, source in enumerate((recorder.seen, recorder.true)):
+            ax = axes[row][k]
+            ax.set_xticks([])
+            ax.set_yticks([])
+            visible = row == 0 or k < n_thinking
+            ax.set_visible(visible)
+            images.append(ax.imshow(source[k][0], cmap=cmap, vmin=0, vmax=len(CELL_COLOURS) - 1))
+        kind = "imagined" if k < n_thinking else "real"
+        axes[0][k].set_title(f"trial {k + 1} ({kind})\nreward {recorder.reward_seen[k]:.1f}", fontsize=8)
+        if k < n_thinking:
+            axes[1][k].set_title(f"truth: reward {recorder.reward_true[k]:.1f}", fontsize=8)
+    n_frames = len(recorder.seen[0])
+
+    def draw(step):
+        for k in range(n_trials):
+            images[2 * k].set_data(recorder.seen[k][step])
+            images[2 * k + 1].set_data(recorder.true[k][step])
+        fig.suptitle(f"step {step}", fontsize=9)
+        return images
+
+    animation = FuncAnimation(fig, draw, frames=n_frames, blit=False)
+    animation.save(path, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return path

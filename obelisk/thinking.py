@@ -79,8 +79,11 @@ class ThinkingEnv(EnvBase):
                              f"{tuple(real.batch_size)}")
         if shadow is True:
             shadow = None if self._imagination_is_true() else simulator_like(real, seed=7)
+            if shadow is not None and isinstance(imagination, GridWorldEnv):
+                shadow.rng.set_state(imagination.rng.get_state())  # replays its very mob moves
         self.shadow = shadow or None
         self._t = 0
+        self.recorder = None  # the viewer's: ``start(env)`` at reset, ``step(...)`` after each step
         self._make_specs()
 
     def _imagination_is_true(self) -> bool:
@@ -103,7 +106,9 @@ class ThinkingEnv(EnvBase):
 
     def _set_seed(self, seed: int | None):
         seed = 0 if seed is None else int(seed)
-        for offset, env in enumerate((self.real, self.imagination, self.shadow)):
+        # The shadow shares the imagination's seed: when the imagination is a simulator
+        # (with other rewards) both draw the same mob moves, so the shadow replays its trajectory.
+        for offset, env in ((0, self.real), (1, self.imagination), (1, self.shadow)):
             if env is not None:
                 env.set_seed(seed + 1000 * offset)
 
@@ -131,6 +136,8 @@ class ThinkingEnv(EnvBase):
         self._door_open = torch.zeros(*self.batch_size, self.n_trials, dtype=torch.bool,
                                       device=self.device)
         start = self._start_imagined_trial() if self.n_thinking else self._real_start
+        if self.recorder is not None:
+            self.recorder.start(self)
         zeros = torch.zeros(*self.batch_size, 1, device=self.device)
         return self._output(start, zeros, zeros, None, was_real=None)
 
@@ -145,6 +152,8 @@ class ThinkingEnv(EnvBase):
                        if truth is self.shadow else perceived)
         self._returns[:, trial] += true_reward.view(-1)
         self._door_open[:, trial] = self._door_state(truth)
+        if self.recorder is not None:  # the viewer: what was seen and what was true, before any reset
+            self.recorder.step(trial, nxt["binary_obs"], truth.world.grid, perceived, true_reward)
         self._t += 1
         if self._t < self.total_steps and self._t % self.trial_steps == 0:
             nxt = self._start_imagined_trial() if self.thinking() else self._real_start

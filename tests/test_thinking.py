@@ -80,6 +80,8 @@ def test_reward_override_is_seen_while_thinking_but_shadow_measures_truth():
         assert true[:, start].tolist() == [2.0, 2.0]
     assert perceived[:, 90].tolist() == [2.0, 2.0]  # the real trial has the real rewards
     assert rollout["next", "trial_return"][:, -1].tolist() == [[2.0] * 4] * 2
+    # The shadow draws what the imagination draws: it replays the very same trajectory.
+    assert torch.equal(env.shadow.world.grid, env.imagination.world.grid)
 
 
 def test_no_thinking_is_one_real_trial():

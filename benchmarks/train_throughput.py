@@ -1,0 +1,87 @@
+"""Training throughput: one A2C iteration against the bare network it trains.
+
+``iteration_s``: one training episode of ``AgentTrainer.step`` (thinking rollout of
+120 steps with the policy, then the A2C loss, backward and an Adam step).
+``network_fwd_bwd_s``: the bare LSTM actor-critic, forward and backward over the
+same batch and 120 steps of random input, in the same process. ``overhead`` is
+their ratio. The breakdown says where the rest goes.
+
+    python benchmarks/train_throughput.py [--preset cpu] [--iterations 3] [--threads 2]
+"""
+
+import argparse
+import json
+import os
+import time
+
+import torch
+from hydra import compose, initialize_config_dir
+
+from obelisk.train.agent import AgentTrainer
+from obelisk.train.rollout import play_episode
+
+CONF = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "conf")
+
+
+def timed(fn, iterations: int) -> float:
+    fn()  # warm-up
+    start = time.perf_counter()
+    for _ in range(iterations):
+        fn()
+    return (time.perf_counter() - start) / iterations
+
+
+def bare_network(trainer, batch: int, steps: int):
+    agent = trainer.agent
+    obs = torch.rand(batch, steps, agent.obs_size)
+    params = list(agent.parameters())
+
+    def run():
+        from tensordict import TensorDict
+        td = TensorDict({"observation": obs, "is_init": torch.zeros(batch, steps, 1, dtype=torch.bool)},
+                        batch_size=[batch, steps])
+        td["is_init"][:, 0] = True
+        trainer.agent.embed_episodes(td)
+        logits = agent.actor.module[0](td)["logits"]
+        value = agent.critic(td)["state_value"]
+        (logits.logsumexp(-1).mean() + value.mean()).backward()
+        for p in params:
+            p.grad = None
+    return run
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--preset", default="cpu")
+    parser.add_argument("--iterations", type=int, default=3)
+    parser.add_argument("--threads", type=int, default=2)
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        cfg = compose("config", overrides=[f"preset={args.preset}", "thinking=simulator",
+                                           "logger=none", "run_dir=/tmp/obelisk-bench"])
+    trainer = AgentTrainer(cfg, "/tmp/obelisk-bench/unused.pt")
+    batch = trainer.pool.n_tasks * trainer.pool.replicas
+    steps = cfg.thinking.trial_steps * (cfg.thinking.n_thinking_trials + 1)
+    iteration = timed(trainer.train_episode, args.iterations)
+    network = timed(bare_network(trainer, batch, steps), args.iterations)
+    env = trainer._env
+    rollout = timed(lambda: play_episode(env, trainer.agent.policy, steps), args.iterations)
+    random_policy = timed(lambda: env.rollout(steps, break_when_any_done=False), 1)
+    rows = [("iteration (rollout + loss + backward + step)", iteration),
+            ("  rollout with the policy (no grad)", rollout),
+            ("  rollout with random actions (env only)", random_policy),
+            ("  loss + backward + step (the rest)", iteration - rollout),
+            ("bare network forward + backward", network)]
+    print(f"batch {batch}, hidden {trainer.agent.hidden_size}, {steps} steps, "
+          f"{args.threads} threads")
+    for name, seconds in rows:
+        print(f"{name:<48} {seconds:8.3f} s")
+    print(json.dumps({"batch": batch, "hidden": trainer.agent.hidden_size, "threads": args.threads,
+                      "iteration_s": round(iteration, 4), "network_fwd_bwd_s": round(network, 4),
+                      "rollout_s": round(rollout, 4), "env_only_rollout_s": round(random_policy, 4),
+                      "overhead": round(iteration / network, 3)}))
+
+
+if __name__ == "__main__":
+    main()

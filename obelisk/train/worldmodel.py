@@ -1,0 +1,64 @@
+"""``stage=train_worldmodel``: E and D first, then P on fresh episodes, as in the paper.
+
+Data: episodes of the trained agent thinking in the simulator, on random
+training tasks (never the withheld combination: checked on every batch by
+``collect_transitions``). Metrics on held-out training-distribution episodes
+and, separately, on test-task episodes (out of distribution).
+"""
+
+import os
+
+import torch
+
+from obelisk.env import GridWorldEnv
+from obelisk.tasks import test_task
+from obelisk.tasks.generate import random_tasks
+from obelisk.thinking import make_thinking_env
+from obelisk.worldmodel import (WorldModel, collect_transitions, evaluate_worldmodel,
+                                save_worldmodel, train_autoencoder, train_predictor)
+
+
+def _episodes(agent, cfg, n_episodes: int, seed: int, test: bool = False):
+    """``n_episodes`` episodes of the agent thinking in the simulator, as whole-trial data."""
+    th, data = cfg.thinking, cfg.worldmodel.data
+    withheld = tuple(cfg.curriculum.withheld)
+    tasks = [test_task()] if test else random_tasks(data.n_tasks, torch.Generator().manual_seed(seed),
+                                                    withheld=withheld)
+    replicas = max(1, data.batch // len(tasks))
+    real = GridWorldEnv(tasks, replicas, seed=seed, random_flip=test, max_steps=th.trial_steps,
+                        withheld=None if test else withheld,
+                        rewards=dict(cfg.env.rewards), dynamics=dict(cfg.env.dynamics))
+    env = agent.wrap_env(make_thinking_env(real, "simulator", seed, th.n_thinking_trials,
+                                           th.trial_steps))
+    torch.manual_seed(seed)
+    return collect_transitions(env, agent.policy, n_episodes, withheld=None if test else withheld,
+                               episode_steps=env.base_env.total_steps, trial_steps=th.trial_steps,
+                               drop_last_step=True, reward_key=("next", "true_reward"))
+
+
+def _logged(logger, prefix: str, offset: int = 0):
+    def log(step: int, metrics: dict) -> None:
+        logger.log({f"{prefix}/{k}": v for k, v in metrics.items()}, step=offset + step)
+    return log
+
+
+def train_worldmodel(cfg, agent, logger, run_dir: str) -> tuple[WorldModel, dict]:
+    """Train, evaluate and save (``<run_dir>/worldmodel.pt``) the world model; returns it and metrics."""
+    wm, seed = cfg.worldmodel, int(cfg.seed)
+    torch.manual_seed(seed)
+    model = WorldModel(**wm.sizes)
+    ae, pr, data = wm.autoencoder, wm.predictor, wm.data
+    train_autoencoder(model, _episodes(agent, cfg, data.autoencoder_episodes, seed + 11),
+                      ae.steps, ae.lr, ae.batch_size, reward_weight=ae.reward_weight, seed=seed,
+                      log_every=max(1, ae.steps // 20), log=_logged(logger, "worldmodel/ae"))
+    train_predictor(model, _episodes(agent, cfg, data.predictor_episodes, seed + 12),
+                    pr.steps, pr.lr, pr.batch_size, grad_clip=pr.grad_clip, seed=seed,
+                    log_every=max(1, pr.steps // 20), log=_logged(logger, "worldmodel/p", ae.steps))
+    metrics = {}
+    for name, test in (("heldout", False), ("test_task", True)):
+        held = _episodes(agent, cfg, data.eval_episodes, seed + 13 + test, test=test)
+        metrics.update({f"{name}/{k}": v for k, v in evaluate_worldmodel(model, held).items()})
+    logger.log({f"worldmodel/{k}": v for k, v in metrics.items()}, step=ae.steps + pr.steps)
+    path = os.path.join(run_dir, wm.checkpoint)
+    save_worldmodel(path, model, {"metrics": metrics})
+    return model, metrics
