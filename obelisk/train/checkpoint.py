@@ -26,14 +26,14 @@ class CheckpointError(ValueError):
     """A checkpoint that cannot be used by this run."""
 
 
-def save_checkpoint(path: str, payload: dict, kind: str, signature: dict) -> None:
-    """Write ``payload`` to ``path`` atomically; a crash leaves the old file intact."""
+def atomic_save(obj, path: str) -> None:
+    """``torch.save`` to a temporary file beside ``path``, then rename: a crash leaves the old file intact."""
     directory = os.path.dirname(os.path.abspath(path))
     os.makedirs(directory, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=".pt")
     try:
         with os.fdopen(fd, "wb") as f:
-            torch.save({"kind": kind, "signature": signature, "payload": payload}, f)
+            torch.save(obj, f)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
@@ -41,6 +41,11 @@ def save_checkpoint(path: str, payload: dict, kind: str, signature: dict) -> Non
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
+
+
+def save_checkpoint(path: str, payload: dict, kind: str, signature: dict) -> None:
+    """Write ``payload`` to ``path`` atomically, with its kind and signature."""
+    atomic_save({"kind": kind, "signature": signature, "payload": payload}, path)
 
 
 def load_checkpoint(path: str, kind: str, signature: dict | None = None) -> dict:

@@ -13,12 +13,11 @@ against the config's and turns any unreadable file into a one-line ValueError na
 (10, 4)
 """
 
-import os
-import tempfile
 from collections.abc import Mapping
 
 import torch
 
+from obelisk.train.checkpoint import atomic_save
 from obelisk.worldmodel.nets import WorldModel
 
 FORMAT = "obelisk-worldmodel/1"
@@ -28,19 +27,7 @@ def save_worldmodel(path: str, model: WorldModel, meta: Mapping | None = None) -
     """Write ``model`` (sizes and weights) and ``meta`` (plain values: a manifest) to ``path``."""
     payload = {"format": FORMAT, "sizes": dict(model.sizes), "meta": dict(meta or {}),
                "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()}}
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".pt", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            torch.save(payload, f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    atomic_save(payload, path)
 
 
 def _one_line(error: BaseException) -> str:
