@@ -20,7 +20,7 @@ from torchrl.envs import EnvBase
 
 from obelisk.env import cells as C
 from obelisk.env import rules
-from obelisk.env.agent_input import fill_agent_fields, step_output
+from obelisk.env.agent_input import agent_fields, step_output
 from obelisk.env.rules import Dynamics, Rewards, World
 # A module import (not ``from ... import Task``): obelisk.tasks imports obelisk.env too,
 # and either package may be imported first.
@@ -54,11 +54,18 @@ def action_index(one_hot: torch.Tensor) -> torch.Tensor:
 
 def observe(world: World, reward: torch.Tensor, action: torch.Tensor, t: torch.Tensor,
             max_steps: int, after_step: bool = True) -> torch.Tensor:
-    """The ``[B, 837]`` agent input of a world, built in one fresh buffer (layout in ``cells``)."""
-    obs = torch.empty(world.grid.shape[0], C.OBS_SIZE, device=world.grid.device)
-    rules.binary_observation(world, out=obs[:, :C.BINARY_SIZE])
-    return fill_agent_fields(obs, reward, action, t, max_steps, after_step)
+    """The ``[B, 837]`` agent input of a world, built in one fresh buffer (layout in ``cells``).
 
+    The 16 MB of planes (at batch 5000) leave the cache as they are written, so the
+    27 values after them are assembled in a small buffer and copied in one pass.
+    """
+    batch = world.grid.shape[0]
+    obs = torch.empty(batch, C.OBS_SIZE, device=world.grid.device)
+    rules.binary_planes(world.grid, out=obs[:, :C.CARRIED_SLICE.start])
+    tail = torch.cat([rules.carried_one_hot(world.carried),
+                      agent_fields(reward, action, t, max_steps, after_step)], dim=1)
+    obs[:, C.CARRIED_SLICE.start:] = tail
+    return obs
 
 class GridWorldEnv(EnvBase):
     """``len(tasks) * replicas`` worlds stepped in parallel; env ``i`` plays ``tasks[i // replicas]``.

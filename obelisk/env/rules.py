@@ -1,13 +1,20 @@
 """The game rules as pure batched tensor functions: ``world, action -> world, reward``.
 
 Every function takes and returns whole batches and never branches on one env's
-value: per-env choices are masks combined with ``torch.where``. The
-plain-Python reference in ``obelisk.env.reference`` implements the same rules
-one env at a time, and a test checks that both agree cell for cell.
+value: per-env choices are masks or small lookup tables. The plain-Python reference
+in ``obelisk.env.reference`` implements the same rules one env at a time, and a
+test checks that both agree cell for cell.
 
-One step, in order: empty trees tick (and may fruit again), the agent acts,
-the mobs move, angels kill the zombies next to them, zombies next to the agent
-touch it. The step reward is clamped to [-10, 10].
+One step, in order: empty trees tick (and may fruit again), the agent acts, the
+mobs move, angels kill the zombies next to them, zombies next to the agent touch
+it. The step reward is clamped to [-10, 10].
+
+Speed (batch 5000 on two CPU cores): the cells of the whole batch are one flat
+uint8 vector, masks are uint8 0/1 (on CPU, uint8 arithmetic runs ~10x faster than
+bool results of scalar compares or ``torch.where``), neighbours are offset views of
+a zero-padded copy compared with per-direction tables that fold in the grid's edges,
+the agent's action is one lookup in a table of its (action kind, carried block,
+target cell) cases (``obelisk.env.tables``), and few intermediates are allocated.
 """
 
 from dataclasses import dataclass
@@ -16,15 +23,22 @@ from typing import NamedTuple
 import torch
 
 from obelisk.env import cells as C
+from obelisk.env.tables import DIRECTIONS, OFFSETS, act_table, layout
 
-# Random draws: one int16 per cell and step. Bits 0-1: a random direction,
-# bit 2: which axis a diagonal chase takes, bits 3-14: a 12-bit uniform that
-# decides chase vs random move (so zombie_chase_p has a resolution of 1/4096).
+# Random draws: one 15-bit int per cell and step. Bits 0-1: a random direction
+# (a chasing zombie, which takes no random direction, reads bit 1 as the coin for
+# the axis of a diagonal chase: 1 horizontal); bits 2-14: a 13-bit uniform that
+# decides chase vs random move (zombie_chase_p in steps of 1/8192).
 DRAW_HIGH = 1 << 15
-CHASE_RESOLUTION = 1 << 12
+CHASE_SHIFT = 2
+CHASE_RESOLUTION = DRAW_HIGH >> CHASE_SHIFT
 
-# Mob directions in the order up, down, left, right, as (dr, dc).
-DIRECTIONS = ((-1, 0), (1, 0), (0, -1), (0, 1))
+__all__ = ["DIRECTIONS", "Dynamics", "Rewards", "World", "agent_act", "agent_position",
+           "angels_kill", "binary_observation", "binary_planes", "carried_one_hot",
+           "mob_directions", "move_mobs", "sample_draws", "step", "tick_trees", "zombie_touch"]
+PAD = C.SIZE  # zeros around a flat batch, so that every neighbour view stays in bounds
+U8 = torch.uint8
+assert C.TREE == C.EMPTY_TREE - 1 and C.EMPTY == 0  # fruiting and killing are subtractions
 
 
 @dataclass(frozen=True)
@@ -45,6 +59,12 @@ class Dynamics:
     zombie_chase_p: float = 0.5
     regrow_steps: int = 10
 
+    def __post_init__(self):
+        if not 0 <= self.regrow_steps <= 255:  # the timers are uint8
+            raise ValueError(f"regrow_steps must be in [0, 255], got {self.regrow_steps}")
+        if not 0.0 <= self.zombie_chase_p <= 1.0:
+            raise ValueError(f"zombie_chase_p must be in [0, 1], got {self.zombie_chase_p}")
+
 
 class World(NamedTuple):
     grid: torch.Tensor  # [B, 9, 9] uint8 cell codes
@@ -53,159 +73,205 @@ class World(NamedTuple):
 
 
 def sample_draws(generator: torch.Generator, batch: int, device=None) -> torch.Tensor:
-    """All the randomness one step needs: ``[B, 9, 9]`` int16 in ``[0, 2**15)``."""
-    return torch.randint(0, DRAW_HIGH, (batch, C.SIZE, C.SIZE), dtype=torch.int16,
-                         generator=generator, device=device)
+    """All the randomness one step needs: ``[B, 9, 9]`` int16 in ``[0, 2**15)``.
+
+    Two draws per 32-bit word of the generator (its low and high halves), half the
+    cost of ``torch.randint``.
+    """
+    n = batch * C.N_CELLS
+    words = torch.empty((n + 1) // 2, dtype=torch.int32, device=device).random_(generator=generator)
+    return (words.view(torch.int16)[:n] & (DRAW_HIGH - 1)).view(batch, C.SIZE, C.SIZE)
 
 
-def shift(mask: torch.Tensor, dr: int, dc: int) -> torch.Tensor:
-    """Move every cell of ``[B, 9, 9]`` by (dr, dc); what leaves the grid is dropped."""
-    out = torch.zeros_like(mask)
-    rows_src = slice(max(-dr, 0), C.SIZE - max(dr, 0))
-    rows_dst = slice(max(dr, 0), C.SIZE - max(-dr, 0))
-    cols_src = slice(max(-dc, 0), C.SIZE - max(dc, 0))
-    cols_dst = slice(max(dc, 0), C.SIZE - max(-dc, 0))
-    out[:, rows_dst, cols_dst] = mask[:, rows_src, cols_src]
-    return out
+def is_code(x: torch.Tensor, code: int) -> torch.Tensor:
+    """``x == code`` as uint8 0/1."""
+    return torch.eq(x, code, out=torch.empty_like(x, dtype=U8))
 
 
-def neighbours(mask: torch.Tensor) -> torch.Tensor:
-    """Cells 4-adjacent to any True cell of a bool ``[B, 9, 9]``."""
-    return shift(mask, -1, 0) | shift(mask, 1, 0) | shift(mask, 0, -1) | shift(mask, 0, 1)
+def look(padded: torch.Tensor, offset: int, n: int) -> torch.Tensor:
+    """The view whose cell ``i`` holds cell ``i + offset`` of the unpadded flat vector."""
+    return padded[PAD + offset:PAD + offset + n]
+
+
+def padded_empty(n: int, device) -> torch.Tensor:
+    """A flat uint8 buffer of ``n`` cells plus zeroed pads; fill ``look(buffer, 0, n)``."""
+    buffer = torch.empty(n + 2 * PAD, dtype=U8, device=device)
+    buffer[:PAD] = 0
+    buffer[-PAD:] = 0
+    return buffer
+
+
+def count_per_env(mask: torch.Tensor) -> torch.Tensor:
+    """``[B]`` float32 sum of a flat uint8 mask over each env's cells (a BLAS gemv: fast)."""
+    ones = layout(mask.numel() // C.N_CELLS, mask.device).ones
+    return torch.mv(mask.view(-1, C.N_CELLS).float(), ones)
 
 
 def agent_position(grid: torch.Tensor) -> torch.Tensor:
-    """Flat index ``row * 9 + col`` of the agent in each env, ``[B]`` int64."""
-    return (grid.view(grid.shape[0], -1) == C.AGENT).to(torch.uint8).argmax(dim=1)
+    """Index ``row * 9 + col`` of the agent in each env, ``[B]`` int64."""
+    flat = grid.reshape(grid.shape[0], C.N_CELLS)
+    is_agent = torch.eq(flat, C.AGENT, out=torch.empty(flat.shape, device=grid.device))
+    return torch.mv(is_agent, layout(grid.shape[0], grid.device).cell_index).long()
 
 
 def tick_trees(world: World) -> World:
     """Empty trees count down; those that reach zero bear fruit again."""
-    empty_tree = world.grid == C.EMPTY_TREE
-    regrow = torch.where(empty_tree & (world.regrow > 0), world.regrow - 1, world.regrow)
-    fruits = empty_tree & (regrow == 0)
-    grid = torch.where(fruits, torch.full_like(world.grid, C.TREE), world.grid)
-    return world._replace(grid=grid, regrow=regrow)
+    grid, regrow = world.grid.reshape(-1), world.regrow.reshape(-1)
+    empty_tree = is_code(grid, C.EMPTY_TREE)
+    regrow = regrow - torch.clamp_max(regrow, 1).bitwise_and_(empty_tree)
+    fruits = is_code(regrow, 0).bitwise_and_(empty_tree)
+    grid = grid - fruits  # EMPTY_TREE - 1 is TREE
+    return world._replace(grid=grid.view_as(world.grid), regrow=regrow.view_as(world.regrow))
+
+
+def _agent_act(world: World, action: torch.Tensor, rewards: Rewards, dynamics: Dynamics):
+    """``agent_act``, plus the flat index of the agent afterwards."""
+    batch, device = world.grid.shape[0], world.grid.device
+    table = act_table(device, rewards, dynamics.regrow_steps)
+    base = layout(batch, device).base
+    here = agent_position(world.grid)
+    # The target is the agent's own cell for a no-op or outside the grid: it then
+    # reads AGENT, a case the table treats like a wall.
+    there = table.target.index_select(0, here * C.N_ACTIONS + action) + base
+    here = here + base
+    grid, regrow = world.grid.reshape(-1).clone(), world.regrow.reshape(-1).clone()
+    old = grid.index_select(0, there)
+    case = table.kind_base.index_select(0, action) + (world.carried * C.N_CODES + old).long()
+    outcome = table.outcome.index_select(0, case)  # target cell, own cell, carried, regrow keep, set
+    grid.scatter_(0, there, outcome[:, 0])
+    grid.scatter_(0, here, outcome[:, 1])  # after the target: outside, ``there`` is ``here``
+    regrow.scatter_(0, there, regrow.index_select(0, there) * outcome[:, 3] + outcome[:, 4])
+    moved = torch.where(outcome[:, 1] == C.EMPTY, there, here)
+    world = World(grid.view_as(world.grid), outcome[:, 2].contiguous(), regrow.view_as(world.regrow))
+    return world, table.reward.index_select(0, case), moved
 
 
 def agent_act(world: World, action: torch.Tensor, rewards: Rewards, dynamics: Dynamics):
     """Apply the agent's action (``[B]`` int64 index). Returns ``(world, reward)``."""
-    batch = world.grid.shape[0]
-    device = world.grid.device
-    flat = world.grid.view(batch, -1)
-    here = agent_position(world.grid)
-    dr = torch.tensor(C.ACTION_DR, device=device)[action]
-    dc = torch.tensor(C.ACTION_DC, device=device)[action]
-    row, col = here // C.SIZE + dr, here % C.SIZE + dc
-    inside = (row >= 0) & (row < C.SIZE) & (col >= 0) & (col < C.SIZE)
-    there = row.clamp(0, C.SIZE - 1) * C.SIZE + col.clamp(0, C.SIZE - 1)
-    old = flat.gather(1, there[:, None]).squeeze(1)
-    target = torch.where(inside, old, torch.full_like(old, C.STONE))  # outside: a wall
-
-    carried = world.carried
-    is_move = (action >= C.UP) & (action <= C.RIGHT)
-    is_drop = action > C.RIGHT
-    empty_target = target == C.EMPTY
-    pick = is_move & (carried == C.EMPTY) & ((target == C.PICKABLE) | (target == C.KILLER))
-    moves = (is_move & empty_target) | pick
-    harvest = is_move & (target == C.TREE)
-    place = is_drop & (carried != C.EMPTY) & empty_target
-    kill = is_drop & (carried == C.KILLER) & C.killable_table().to(device)[target.long()]
-
-    new_target = torch.where(moves, torch.full_like(old, C.AGENT), old)
-    new_target = torch.where(harvest, torch.full_like(old, C.EMPTY_TREE), new_target)
-    new_target = torch.where(place, carried, new_target)
-    new_target = torch.where(kill, torch.full_like(old, C.EMPTY), new_target)
-    new_here = torch.where(moves, torch.full_like(old, C.EMPTY), torch.full_like(old, C.AGENT))
-    # Target first, then the agent's own cell: when the target is outside the
-    # grid, ``there`` may equal ``here`` and both writes keep the agent.
-    flat = flat.scatter(1, there[:, None], new_target[:, None])
-    flat = flat.scatter(1, here[:, None], new_here[:, None])
-
-    regrow = world.regrow.view(batch, -1)
-    old_regrow = regrow.gather(1, there[:, None]).squeeze(1)
-    new_regrow = torch.where(harvest, torch.full_like(old_regrow, dynamics.regrow_steps), old_regrow)
-    new_regrow = torch.where(kill, torch.zeros_like(old_regrow), new_regrow)
-    regrow = regrow.scatter(1, there[:, None], new_regrow[:, None])
-
-    carried = torch.where(pick, old, carried)
-    carried = torch.where(place | kill, torch.zeros_like(carried), carried)
-    reward = (harvest * rewards.fruit
-              + (kill & (target == C.ZOMBIE)) * rewards.zombie_killed
-              + (kill & (target == C.COW)) * rewards.cow_killed)
-    world = World(flat.view_as(world.grid), carried, regrow.view_as(world.regrow))
-    return world, reward.float()
+    world, reward, _ = _agent_act(world, action, rewards, dynamics)
+    return world, reward
 
 
-def mob_directions(grid: torch.Tensor, draws: torch.Tensor, chase_p: float) -> torch.Tensor:
-    """Each cell's intended direction (0-3, as ``DIRECTIONS``), ``[B, 9, 9]`` int64.
+def mob_directions(grid: torch.Tensor, draws: torch.Tensor, chase_p: float,
+                   agent: torch.Tensor | None = None) -> torch.Tensor:
+    """Each cell's intended direction (0-3, as ``DIRECTIONS``), ``[B, 9, 9]`` uint8.
 
     Zombies chase the agent with probability ``chase_p`` (along the row or the
     column that brings them closer; a coin picks when both do), otherwise they,
     like cows and angels, pick one of the four directions at random.
+    ``agent``: the agent's ``[B]`` in-env index, if already known.
     """
-    draws = draws.long()
-    random_dir = draws & 3
-    column_first = ((draws >> 2) & 1) == 1
-    chasing = (draws >> 3) < round(chase_p * CHASE_RESOLUTION)
-    here = agent_position(grid)
-    coords = torch.arange(C.SIZE, device=grid.device)
-    d_row = torch.sign((here // C.SIZE).view(-1, 1, 1) - coords.view(1, -1, 1))
-    d_col = torch.sign((here % C.SIZE).view(-1, 1, 1) - coords.view(1, 1, -1))
-    vertical = (d_row != 0) & ((d_col == 0) | ~column_first)
-    chase_dir = torch.where(vertical, (d_row > 0).long(), 2 + (d_col > 0).long())
-    return torch.where((grid == C.ZOMBIE) & chasing, chase_dir, random_dir)
+    agent = agent_position(grid) if agent is None else agent
+    draws = draws.reshape(-1)
+    random_dir = draws.to(U8).bitwise_and_(3)
+    threshold = round(chase_p * CHASE_RESOLUTION) << CHASE_SHIFT  # compare whole draws
+    chasing = torch.le(draws, threshold - 1, out=torch.empty_like(random_dir))
+    chasing &= is_code(grid.reshape(-1), C.ZOMBIE)
+    chase_table = layout(grid.shape[0], grid.device).chase
+    chase = chase_table.index_select(0, agent).view(-1)
+    chase >>= random_dir & 2  # the coin (bit 1) picks the table's bits 0-1 or 2-3
+    chase &= 3
+    chase -= random_dir
+    chase *= chasing
+    return chase.add_(random_dir).view_as(grid)
+
+
+def _move(grid: torch.Tensor, direction: torch.Tensor) -> torch.Tensor:
+    """Flat grid, zero-padded, after every mob's wish in ``direction`` is granted or refused."""
+    n, device = grid.numel(), grid.device
+    came = layout(n // C.N_CELLS, device).came
+    wish = padded_empty(n, device)  # 0: no mob, k + 1: wants direction k
+    torch.add(direction, 1, out=look(wish, 0, n))
+    look(wish, 0, n).mul_(torch.lt(grid - C.ZOMBIE, 3, out=torch.empty_like(grid)))  # codes 2-4
+    arrive = [torch.eq(look(wish, -off, n), came[k], out=torch.empty_like(grid))
+              for k, off in enumerate(OFFSETS)]
+    free = is_code(arrive[0] + arrive[1] + arrive[2] + arrive[3], 1).bitwise_and_(is_code(grid, C.EMPTY))
+    source = torch.nn.functional.pad(grid, (PAD, PAD))
+    new = padded_empty(n, device)
+    look(new, 0, n).copy_(grid)
+    moved = padded_empty(n, device)  # the code that moved into each cell, from one direction
+    for k, off in enumerate(OFFSETS):
+        torch.mul(arrive[k].bitwise_and_(free), look(source, -off, n), out=look(moved, 0, n))
+        look(new, 0, n).add_(look(moved, 0, n)).sub_(look(moved, off, n))  # in, and out of its cell
+    return new
 
 
 def move_mobs(world: World, draws: torch.Tensor, dynamics: Dynamics) -> World:
-    """All mobs move at once into empty cells; a cell wanted by two mobs takes neither."""
-    grid = world.grid
-    mob = (grid == C.ZOMBIE) | (grid == C.COW) | (grid == C.ANGEL)
-    direction = mob_directions(grid, draws, dynamics.zombie_chase_p)
-    wants = [mob & (direction == d) for d in range(len(DIRECTIONS))]
-    arriving = [shift(w, dr, dc) for w, (dr, dc) in zip(wants, DIRECTIONS)]
-    incoming = sum(a.to(torch.uint8) for a in arriving)
-    accepted = (grid == C.EMPTY) & (incoming == 1)
-    new_grid = grid
-    for arrive, (dr, dc) in zip(arriving, DIRECTIONS):
-        arrive = arrive & accepted
-        left = shift(arrive, -dr, -dc)
-        new_grid = torch.where(left, torch.zeros_like(grid), new_grid)
-        new_grid = torch.where(arrive, shift(grid, dr, dc), new_grid)
-    return world._replace(grid=new_grid)
+    """All mobs move at once into cells empty before the move; a cell wanted by two takes neither."""
+    direction = mob_directions(world.grid, draws, dynamics.zombie_chase_p)
+    grid = _move(world.grid.reshape(-1), direction.reshape(-1))
+    return world._replace(grid=look(grid, 0, world.grid.numel()).view_as(world.grid))
+
+
+def _angels_kill(padded: torch.Tensor, n: int, rewards: Rewards):
+    """``angels_kill`` on a zero-padded flat grid; returns the flat grid and ``[B]`` reward."""
+    angel = layout(n // C.N_CELLS, padded.device).angel
+    grid = look(padded, 0, n)
+    near = torch.eq(look(padded, OFFSETS[0], n), angel[0], out=torch.empty_like(grid))
+    for k in range(1, len(OFFSETS)):
+        near |= torch.eq(look(padded, OFFSETS[k], n), angel[k], out=torch.empty_like(grid))
+    killed = near.bitwise_and_(is_code(grid, C.ZOMBIE))
+    reward = count_per_env(killed) * rewards.zombie_killed_by_angel
+    return torch.sub(grid, killed, alpha=C.ZOMBIE), reward
 
 
 def angels_kill(world: World, rewards: Rewards):
     """Zombies next to an angel die. Returns ``(world, reward)``."""
-    zombie = world.grid == C.ZOMBIE
-    killed = zombie & neighbours(world.grid == C.ANGEL)
-    grid = torch.where(killed, torch.zeros_like(world.grid), world.grid)
-    reward = killed.flatten(1).sum(1) * rewards.zombie_killed_by_angel
-    return world._replace(grid=grid), reward.float()
+    grid, reward = _angels_kill(torch.nn.functional.pad(world.grid.reshape(-1), (PAD, PAD)),
+                                world.grid.numel(), rewards)
+    return world._replace(grid=grid.view_as(world.grid)), reward
+
+
+def _touches(grid: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
+    """Zombies next to the agent (flat index ``agent`` in the flat ``grid``), ``[B]`` int64."""
+    lay = layout(agent.shape[0], grid.device)
+    here = agent - lay.base
+    sides = torch.arange(len(OFFSETS), device=grid.device)
+    cells = lay.neighbour.take(here.view(-1, 1) * len(OFFSETS) + sides) + lay.base.view(-1, 1)
+    return (grid.take(cells) == C.ZOMBIE).sum(1)  # [B, 4] neighbours, the own cell if outside
 
 
 def zombie_touch(world: World, rewards: Rewards) -> torch.Tensor:
     """Each zombie next to the agent costs ``zombie_touch``: ``[B]`` reward."""
-    touching = (world.grid == C.ZOMBIE) & neighbours(world.grid == C.AGENT)
-    return touching.flatten(1).sum(1) * rewards.zombie_touch
+    agent = agent_position(world.grid) + layout(world.grid.shape[0], world.grid.device).base
+    return _touches(world.grid.reshape(-1), agent) * rewards.zombie_touch
 
 
 def step(world: World, action: torch.Tensor, draws: torch.Tensor,
          rewards: Rewards, dynamics: Dynamics):
     """One full step of every env. Returns ``(world, reward)`` with reward ``[B]`` float."""
     world = tick_trees(world)
-    world, act_reward = agent_act(world, action, rewards, dynamics)
-    world = move_mobs(world, draws, dynamics)
-    world, angel_reward = angels_kill(world, rewards)
-    reward = act_reward + angel_reward + zombie_touch(world, rewards)
-    return world, reward.clamp(-10.0, 10.0)
+    world, reward, agent = _agent_act(world, action, rewards, dynamics)
+    base = layout(world.grid.shape[0], world.grid.device).base
+    direction = mob_directions(world.grid, draws, dynamics.zombie_chase_p, agent - base)
+    padded = _move(world.grid.reshape(-1), direction.reshape(-1))
+    grid, angel_reward = _angels_kill(padded, world.grid.numel(), rewards)
+    reward = reward + angel_reward + _touches(grid, agent) * rewards.zombie_touch
+    return world._replace(grid=grid.view_as(world.grid)), reward.clamp_(-10.0, 10.0)
+
+
+def binary_planes(grid: torch.Tensor, out: torch.Tensor) -> torch.Tensor:
+    """Fill ``out`` (``[B, 810]`` float32, may be a view) with the one-hot planes of cell codes 1..10."""
+    batch = grid.shape[0]
+    codes = layout(batch, grid.device).plane_codes
+    planes = out.view(batch, C.N_PLANES, C.N_CELLS)
+    # float == float into float runs vectorised; uint8 compares into float do not.
+    return torch.eq(grid.reshape(batch, 1, C.N_CELLS).float(), codes.view(1, -1, 1), out=planes)
+
+
+def carried_one_hot(carried: torch.Tensor) -> torch.Tensor:
+    """``[B, 6]`` float32 one-hot of the carried block over ``cells.BLOCKS`` (zeros for none)."""
+    return layout(carried.shape[0], carried.device).carried_rows.index_select(0, carried.long())
 
 
 def binary_observation(world: World, out: torch.Tensor | None = None) -> torch.Tensor:
-    """The 816 binary values of ``cells`` (planes then carried one-hot), as float32."""
+    """The 816 binary values of ``cells`` (planes then carried one-hot), float32 ``[B, 816]``.
+
+    ``out``: a ``[B, 816]`` float32 tensor (or view, e.g. the head of the agent input) to fill.
+    """
     batch = world.grid.shape[0]
-    codes = torch.arange(1, C.N_CODES, dtype=torch.uint8, device=world.grid.device)
-    planes = world.grid.view(batch, 1, -1) == codes.view(1, -1, 1)
-    blocks = torch.tensor(C.BLOCKS, dtype=torch.uint8, device=world.grid.device)
-    carried = world.carried.view(batch, 1) == blocks.view(1, -1)
-    return torch.cat([planes.view(batch, -1), carried], dim=1).float()
+    if out is None:
+        out = torch.empty(batch, C.BINARY_SIZE, device=world.grid.device)
+    binary_planes(world.grid, out[:, :C.CARRIED_SLICE.start])
+    out[:, C.CARRIED_SLICE] = carried_one_hot(world.carried)
+    return out

@@ -1,0 +1,121 @@
+"""Env throughput: the bare batched rules, GridWorldEnv through TorchRL, the plain-Python reference.
+
+    python benchmarks/env_throughput.py [--batch 5000] [--steps 50] [--rounds 7] [--threads 2]
+
+(a) ``rules``: exactly the work of ``GridWorldEnv._step``, called directly: one-hot action
+    to index, ``rules.sample_draws``, ``rules.step``, the 837-value agent input
+    (``gridworld.observe``) and the done flags.
+(b) ``env``: ``env.step(td)`` through ``EnvBase.step`` (its checks and the ``"next"``
+    nesting), on a td holding a random one-hot action; ``step_mdp`` is not included
+    (row ``env+step_mdp`` adds it, as a rollout loop would).
+(c) ``reference``: ``obelisk.env.reference.step`` on one env (steps/s times 1).
+
+Actions are drawn before timing (a pool of random one-hot batches, cycled). The machine
+may be shared, so (a) and (b) alternate over ``--rounds`` rounds and each reports its
+best round; ``envbase_overhead`` is rules speed / env speed from the same process.
+The last line printed is one JSON object.
+"""
+
+import argparse
+import json
+import random
+import time
+
+import torch
+from tensordict import TensorDict
+from torchrl.envs.utils import step_mdp
+
+from obelisk.env import GridWorldEnv, rules
+from obelisk.env import cells as C
+from obelisk.env.gridworld import action_index, observe
+from obelisk.env.reference import RefWorld
+from obelisk.env.reference import step as reference_step
+from obelisk.tasks import test_task
+
+
+def action_pool(batch: int, size: int = 8, seed: int = 0) -> list[torch.Tensor]:
+    generator = torch.Generator().manual_seed(seed)
+    indices = torch.randint(0, C.N_ACTIONS, (size, batch), generator=generator)
+    return list(torch.nn.functional.one_hot(indices, C.N_ACTIONS).bool())
+
+
+def time_rules(env: GridWorldEnv, actions, steps: int) -> float:
+    """Seconds per batched step of the bare rules (state kept in locals)."""
+    world, t = env.world, torch.zeros(env.batch_size[0], dtype=torch.long)
+    generator = torch.Generator().manual_seed(1)
+    start = time.perf_counter()
+    for i in range(steps):
+        action = action_index(actions[i % len(actions)])
+        draws = rules.sample_draws(generator, env.batch_size[0])
+        world, reward = rules.step(world, action, draws, env.rewards, env.dynamics)
+        t = t + 1
+        observe(world, reward, action, t, env.max_steps)
+        _ = (t >= env.max_steps).view(-1, 1)
+    return (time.perf_counter() - start) / steps
+
+
+def time_env(env: GridWorldEnv, actions, steps: int, with_step_mdp: bool = False) -> float:
+    """Seconds per ``env.step`` (optionally followed by ``step_mdp``)."""
+    tds = [TensorDict({"action": a}, batch_size=env.batch_size) for a in actions]
+    env.reset()
+    start = time.perf_counter()
+    for i in range(steps):
+        out = env.step(tds[i % len(tds)])
+        if with_step_mdp:
+            step_mdp(out)
+    return (time.perf_counter() - start) / steps
+
+
+def time_reference(steps: int) -> float:
+    """Seconds per step of the plain-Python reference on one env of the test task."""
+    rng = random.Random(0)
+    generator = torch.Generator().manual_seed(2)
+    draws = [rules.sample_draws(generator, 1)[0].tolist() for _ in range(64)]
+    actions = [rng.randrange(C.N_ACTIONS) for _ in range(steps)]
+    rewards, dynamics = rules.Rewards(), rules.Dynamics()
+    start_world = world = RefWorld.from_rows(test_task().rows)
+    start = time.perf_counter()
+    for i in range(steps):
+        world, _ = reference_step(world, actions[i], draws[i % 64], rewards, dynamics)
+        if i % 30 == 29:
+            world = start_world
+    return (time.perf_counter() - start) / steps
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--batch", type=int, default=5000)
+    parser.add_argument("--steps", type=int, default=50, help="batched steps per round")
+    parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--reference-steps", type=int, default=3000)
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    env = GridWorldEnv([test_task()], replicas=args.batch, seed=0, max_steps=30)
+    actions = action_pool(args.batch)
+    warm_until = time.perf_counter() + 2.0  # thread pool, allocator and caches settle
+    while time.perf_counter() < warm_until:
+        time_rules(env, actions, 5), time_env(env, actions, 5)
+    best = {"rules": 1e9, "env": 1e9, "env+step_mdp": 1e9}
+    for _ in range(args.rounds):
+        best["rules"] = min(best["rules"], time_rules(env, actions, args.steps))
+        best["env"] = min(best["env"], time_env(env, actions, args.steps))
+        best["env+step_mdp"] = min(best["env+step_mdp"], time_env(env, actions, args.steps, True))
+    reference = time_reference(args.reference_steps)
+    speed = {name: args.batch / seconds for name, seconds in best.items()}
+    speed["reference"] = 1.0 / reference
+    print(f"{'path':<14}{'ms/step':>10}{'env-steps/s':>15}   (batch {args.batch}, "
+          f"{args.threads} threads, best of {args.rounds} rounds of {args.steps} steps)")
+    for name, seconds in list(best.items()) + [("reference", reference)]:
+        print(f"{name:<14}{seconds * 1e3:>10.3f}{speed[name]:>15,.0f}")
+    result = {"batch": args.batch, "threads": args.threads,
+              "rules_steps_per_s": round(speed["rules"]), "env_steps_per_s": round(speed["env"]),
+              "env_step_mdp_steps_per_s": round(speed["env+step_mdp"]),
+              "reference_steps_per_s": round(speed["reference"]),
+              "envbase_overhead": round(best["env"] / best["rules"], 3),
+              "env_vs_reference": round(speed["env"] / speed["reference"], 1)}
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,127 @@
+"""GridWorldEnv as a TorchRL env: specs, seeding, partial resets, initial states, flips, withheld tasks."""
+
+import random
+
+import pytest
+import torch
+from tensordict import TensorDict
+from torchrl.envs.utils import check_env_specs
+
+from maps import random_tasks
+from obelisk.env import INIT_STATE, GridWorldEnv, WithheldTaskError, rules
+from obelisk.env import cells as C
+from obelisk.tasks import Task, test_task
+
+ACTIONS = torch.randint(0, C.N_ACTIONS, (12, 6), generator=torch.Generator().manual_seed(0))
+
+
+def mixed_tasks() -> list[Task]:
+    return [test_task(), test_task().flip_lr()] + random_tasks(random.Random(1), 1)
+
+
+def rollout(env: GridWorldEnv, actions=ACTIONS) -> tuple[torch.Tensor, torch.Tensor]:
+    """Observations and rewards of a fixed action sequence from a reset."""
+    env.reset()
+    observations, rewards = [], []
+    for action in actions:
+        one_hot = torch.nn.functional.one_hot(action, C.N_ACTIONS).bool()
+        out = env.step(TensorDict({"action": one_hot}, batch_size=env.batch_size))
+        observations.append(out["next", "observation"])
+        rewards.append(out["next", "reward"])
+    return torch.stack(observations), torch.stack(rewards)
+
+
+def step_all(env: GridWorldEnv, action: int, times: int = 1) -> None:
+    one_hot = torch.nn.functional.one_hot(torch.full(env.batch_size, action), C.N_ACTIONS).bool()
+    for _ in range(times):
+        env.step(TensorDict({"action": one_hot}, batch_size=env.batch_size))
+
+
+def test_check_env_specs_passes():
+    check_env_specs(GridWorldEnv(mixed_tasks(), replicas=2, seed=0))
+    check_env_specs(GridWorldEnv([test_task()], replicas=3, seed=1, random_flip=True, max_steps=5))
+
+
+def test_output_layout():
+    env = GridWorldEnv([test_task()], replicas=2, seed=0, max_steps=3)
+    td = env.reset()
+    assert td["observation"].shape == (2, C.OBS_SIZE)
+    assert torch.equal(td["binary_obs"], td["observation"][:, :C.BINARY_SIZE])
+    assert td["observation"][:, C.PREV_ACTION].sum() == 0 and td["observation"][0, C.LAST_TRIAL] == 1
+    out = env.rand_step(td)["next"]
+    one_hot = out["observation"][:, C.PREV_ACTION]
+    assert torch.equal(one_hot.bool(), td["action"].bool())
+    assert torch.allclose(out["observation"][:, C.TIME_FRACTION], torch.full((2,), 1 / 3))
+
+
+def test_truncates_after_max_steps():
+    env = GridWorldEnv([test_task()], replicas=2, seed=0, max_steps=4)
+    data = env.rollout(10, break_when_any_done=True)
+    assert data.shape == (2, 4)
+    assert data["next", "truncated"][:, -1].all() and not data["next", "terminated"].any()
+    assert data["next", "observation"][:, -1, C.END_OF_TRIAL].eq(1).all()
+
+
+def test_same_seed_same_rollout_different_seed_different():
+    first = rollout(GridWorldEnv(mixed_tasks(), replicas=2, seed=5))
+    again = rollout(GridWorldEnv(mixed_tasks(), replicas=2, seed=5))
+    other = rollout(GridWorldEnv(mixed_tasks(), replicas=2, seed=6))
+    assert all(torch.equal(a, b) for a, b in zip(first, again))
+    assert not torch.equal(first[0], other[0])
+
+
+def test_set_seed_restarts_the_generator():
+    env = GridWorldEnv(mixed_tasks(), replicas=2, seed=5)
+    first = rollout(env)
+    env.set_seed(5)
+    assert all(torch.equal(a, b) for a, b in zip(first, rollout(env)))
+
+
+def test_partial_reset_resets_only_masked_envs():
+    env = GridWorldEnv([test_task()], replicas=4, seed=0)
+    env.reset()
+    down = torch.nn.functional.one_hot(torch.full((4,), 2), C.N_ACTIONS).bool()
+    last = env.step(TensorDict({"action": down}, batch_size=[4]))["next"]  # onto the killer
+    moved = [env.render(i) for i in range(4)]
+    mask = torch.tensor([True, False, True, False]).view(4, 1)
+    # TorchRL keeps the given tensordict's entries for the envs not reset.
+    td = env.reset(last.set("_reset", mask))
+    for i in range(4):
+        assert env.render(i) == (test_task().to_ascii() if mask[i] else moved[i])
+        assert int(env.world.carried[i]) == (C.EMPTY if mask[i] else C.KILLER)
+    time = td["observation"][:, C.TIME_FRACTION]
+    assert time[0] == 0 and time[1] == pytest.approx(1 / env.max_steps)
+
+
+def test_reset_from_another_envs_initial_state():
+    source = GridWorldEnv([test_task()], replicas=6, seed=3, random_flip=True)
+    source.reset()
+    corner = Task.from_ascii("@........\n" + ".........\n" * 8)
+    target = GridWorldEnv([corner], replicas=6, seed=9)
+    td = target.reset(TensorDict({INIT_STATE: source.initial_state()}, batch_size=[6]))
+    assert [target.render(i) for i in range(6)] == [source.render(i) for i in range(6)]
+    assert torch.equal(td["binary_obs"], rules.binary_observation(source.world))
+    assert torch.equal(target.angel_door_open(), source.angel_door_open())
+    assert torch.equal(target._doors, source._doors)
+    step_all(target, 2)  # down onto the killer: the given world is the one played
+    assert (target.world.carried == C.KILLER).all()
+    target.reset()  # a plain reset starts the target's own task again
+    assert {target.render(i) for i in range(6)} == {corner.to_ascii()}
+
+
+def test_random_flip_flips_about_half():
+    env = GridWorldEnv([test_task()], replicas=400, seed=0, random_flip=True)
+    env.reset()
+    normal, flipped = test_task().to_ascii(), test_task().flip_lr().to_ascii()
+    maps = [env.render(i) for i in range(400)]
+    assert set(maps) == {normal, flipped}
+    share = maps.count(flipped) / 400
+    assert 0.4 < share < 0.6
+    doors = env._doors.flatten(1).nonzero()[:, 1] % C.SIZE  # each env's angel door column
+    assert torch.equal(doors == 7, torch.tensor([m == flipped for m in maps]))
+
+
+def test_withheld_tasks_raise_naming_the_task():
+    with pytest.raises(WithheldTaskError, match="task test .*zombie\\+angel\\+killer"):
+        GridWorldEnv([test_task()], withheld=["zombie", "angel", "killer"])
+    GridWorldEnv([test_task()], withheld=["zombie", "angel", "fruit_tree"])  # not all present
