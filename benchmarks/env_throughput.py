@@ -12,12 +12,16 @@
 
 Actions are drawn before timing (a pool of random one-hot batches, cycled). The machine
 may be shared, so (a) and (b) alternate over ``--rounds`` rounds and each reports its
-best round; ``envbase_overhead`` is rules speed / env speed from the same process.
+best round (wall clock); ``envbase_overhead`` is rules speed / env speed from the same
+process. The CPU column (process time per step, all threads) and the load average show
+contention: on a busy 2-core machine a 2-thread run waits for its second thread at every
+parallel op, so wall time far exceeds CPU time / threads.
 The last line printed is one JSON object.
 """
 
 import argparse
 import json
+import os
 import random
 import time
 
@@ -39,31 +43,31 @@ def action_pool(batch: int, size: int = 8, seed: int = 0) -> list[torch.Tensor]:
     return list(torch.nn.functional.one_hot(indices, C.N_ACTIONS).bool())
 
 
-def time_rules(env: GridWorldEnv, actions, steps: int) -> float:
-    """Seconds per batched step of the bare rules (state kept in locals)."""
+def time_rules(env: GridWorldEnv, actions, steps: int) -> tuple[float, float]:
+    """Wall and CPU seconds per batched step of the bare rules (state kept in locals)."""
     world, t = env.world, torch.zeros(env.batch_size[0], dtype=torch.long)
     generator = torch.Generator().manual_seed(1)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     for i in range(steps):
         action = action_index(actions[i % len(actions)])
         draws = rules.sample_draws(generator, env.batch_size[0])
         world, reward = rules.step(world, action, draws, env.rewards, env.dynamics)
         t = t + 1
-        observe(world, reward, action, t, env.max_steps)
-        _ = (t >= env.max_steps).view(-1, 1)
-    return (time.perf_counter() - start) / steps
+        obs = observe(world, reward, action, t, env.max_steps)  # kept until the next, as a loop would
+        done = (t >= env.max_steps).view(-1, 1)
+    del obs, done
+    return (time.perf_counter() - start) / steps, (time.process_time() - cpu) / steps
 
 
-def time_env(env: GridWorldEnv, actions, steps: int, with_step_mdp: bool = False) -> float:
-    """Seconds per ``env.step`` (optionally followed by ``step_mdp``)."""
-    tds = [TensorDict({"action": a}, batch_size=env.batch_size) for a in actions]
+def time_env(env: GridWorldEnv, actions, steps: int, with_step_mdp: bool = False):
+    """Wall and CPU seconds per ``env.step`` (optionally followed by ``step_mdp``)."""
     env.reset()
-    start = time.perf_counter()
-    for i in range(steps):
-        out = env.step(tds[i % len(tds)])
+    start, cpu = time.perf_counter(), time.process_time()
+    for i in range(steps):  # a fresh input each step: a kept one would keep its "next" alive
+        out = env.step(TensorDict({"action": actions[i % len(actions)]}, batch_size=env.batch_size))
         if with_step_mdp:
             step_mdp(out)
-    return (time.perf_counter() - start) / steps
+    return (time.perf_counter() - start) / steps, (time.process_time() - cpu) / steps
 
 
 def time_reference(steps: int) -> float:
@@ -85,35 +89,41 @@ def time_reference(steps: int) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--batch", type=int, default=5000)
-    parser.add_argument("--steps", type=int, default=50, help="batched steps per round")
-    parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--steps", type=int, default=20, help="batched steps per round")
+    parser.add_argument("--rounds", type=int, default=15)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--reference-steps", type=int, default=3000)
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     env = GridWorldEnv([test_task()], replicas=args.batch, seed=0, max_steps=30)
     actions = action_pool(args.batch)
+    load_before = os.getloadavg()[0]
     warm_until = time.perf_counter() + 2.0  # thread pool, allocator and caches settle
     while time.perf_counter() < warm_until:
         time_rules(env, actions, 5), time_env(env, actions, 5)
-    best = {"rules": 1e9, "env": 1e9, "env+step_mdp": 1e9}
+    runs = {"rules": lambda: time_rules(env, actions, args.steps),
+            "env": lambda: time_env(env, actions, args.steps),
+            "env+step_mdp": lambda: time_env(env, actions, args.steps, True)}
+    best = {name: (1e9, 1e9) for name in runs}
     for _ in range(args.rounds):
-        best["rules"] = min(best["rules"], time_rules(env, actions, args.steps))
-        best["env"] = min(best["env"], time_env(env, actions, args.steps))
-        best["env+step_mdp"] = min(best["env+step_mdp"], time_env(env, actions, args.steps, True))
-    reference = time_reference(args.reference_steps)
-    speed = {name: args.batch / seconds for name, seconds in best.items()}
-    speed["reference"] = 1.0 / reference
-    print(f"{'path':<14}{'ms/step':>10}{'env-steps/s':>15}   (batch {args.batch}, "
-          f"{args.threads} threads, best of {args.rounds} rounds of {args.steps} steps)")
-    for name, seconds in list(best.items()) + [("reference", reference)]:
-        print(f"{name:<14}{seconds * 1e3:>10.3f}{speed[name]:>15,.0f}")
+        for name, run in runs.items():
+            best[name] = min(best[name], run())
+    best["reference"] = (time_reference(args.reference_steps),) * 2
+    speed = {name: args.batch / wall for name, (wall, _) in best.items()}
+    speed["reference"] = 1.0 / best["reference"][0]
+    load = (load_before, os.getloadavg()[0])
+    print(f"batch {args.batch}, {args.threads} threads, best of {args.rounds} rounds of "
+          f"{args.steps} steps, load average {load[0]:.2f} -> {load[1]:.2f} on {os.cpu_count()} CPUs")
+    print(f"{'path':<14}{'ms/step':>10}{'cpu ms/step':>13}{'env-steps/s':>15}")
+    for name, (wall, cpu) in best.items():
+        print(f"{name:<14}{wall * 1e3:>10.3f}{cpu * 1e3:>13.3f}{speed[name]:>15,.0f}")
     result = {"batch": args.batch, "threads": args.threads,
               "rules_steps_per_s": round(speed["rules"]), "env_steps_per_s": round(speed["env"]),
               "env_step_mdp_steps_per_s": round(speed["env+step_mdp"]),
               "reference_steps_per_s": round(speed["reference"]),
-              "envbase_overhead": round(best["env"] / best["rules"], 3),
-              "env_vs_reference": round(speed["env"] / speed["reference"], 1)}
+              "envbase_overhead": round(best["env"][0] / best["rules"][0], 3),
+              "env_vs_reference": round(speed["env"] / speed["reference"], 1),
+              "load_average": [round(x, 2) for x in load]}
     print(json.dumps(result))
 
 

@@ -10,6 +10,7 @@ from torchrl.envs.utils import check_env_specs
 from maps import random_tasks
 from obelisk.env import INIT_STATE, GridWorldEnv, WithheldTaskError, rules
 from obelisk.env import cells as C
+from obelisk.env.gridworld import action_index
 from obelisk.tasks import Task, test_task
 
 ACTIONS = torch.randint(0, C.N_ACTIONS, (12, 6), generator=torch.Generator().manual_seed(0))
@@ -52,6 +53,12 @@ def test_output_layout():
     one_hot = out["observation"][:, C.PREV_ACTION]
     assert torch.equal(one_hot.bool(), td["action"].bool())
     assert torch.allclose(out["observation"][:, C.TIME_FRACTION], torch.full((2,), 1 / 3))
+
+
+def test_action_index_takes_the_first_set_entry():
+    one_hot = torch.tensor([[0, 0, 1, 0, 0, 0, 0, 0, 1], [0] * 9, [1] + [0] * 8], dtype=torch.bool)
+    assert action_index(one_hot).tolist() == [2, 0, 0]
+    assert action_index(one_hot.long()).tolist() == [2, 0, 0]
 
 
 def test_truncates_after_max_steps():

@@ -49,7 +49,8 @@ def check_not_withheld(tasks: Sequence["task_module.Task"], withheld: Sequence[s
 
 def action_index(one_hot: torch.Tensor) -> torch.Tensor:
     """``[B]`` int64 index of a ``[B, 9]`` one-hot action (the first set entry; 0 if none)."""
-    return one_hot.to(torch.uint8).argmax(-1)
+    as_bytes = one_hot.view(torch.uint8) if one_hot.dtype == torch.bool else one_hot.to(torch.uint8)
+    return as_bytes.max(-1).indices  # max over bytes: faster than argmax
 
 
 def observe(world: World, reward: torch.Tensor, action: torch.Tensor, t: torch.Tensor,
@@ -66,6 +67,7 @@ def observe(world: World, reward: torch.Tensor, action: torch.Tensor, t: torch.T
                       agent_fields(reward, action, t, max_steps, after_step)], dim=1)
     obs[:, C.CARRIED_SLICE.start:] = tail
     return obs
+
 
 class GridWorldEnv(EnvBase):
     """``len(tasks) * replicas`` worlds stepped in parallel; env ``i`` plays ``tasks[i // replicas]``.

@@ -109,9 +109,8 @@ def count_per_env(mask: torch.Tensor) -> torch.Tensor:
 
 def agent_position(grid: torch.Tensor) -> torch.Tensor:
     """Index ``row * 9 + col`` of the agent in each env, ``[B]`` int64."""
-    flat = grid.reshape(grid.shape[0], C.N_CELLS)
-    is_agent = torch.eq(flat, C.AGENT, out=torch.empty(flat.shape, device=grid.device))
-    return torch.mv(is_agent, layout(grid.shape[0], grid.device).cell_index).long()
+    is_agent = is_code(grid.reshape(grid.shape[0], C.N_CELLS), C.AGENT).float()
+    return torch.mv(is_agent, layout(grid.shape[0], grid.device).cell_index).long()  # a BLAS gemv
 
 
 def tick_trees(world: World) -> World:
@@ -163,7 +162,7 @@ def mob_directions(grid: torch.Tensor, draws: torch.Tensor, chase_p: float,
     """
     agent = agent_position(grid) if agent is None else agent
     draws = draws.reshape(-1)
-    random_dir = draws.to(U8).bitwise_and_(3)
+    random_dir = draws.to(U8).bitwise_and_(3)  # narrowing keeps the low byte (a C cast)
     threshold = round(chase_p * CHASE_RESOLUTION) << CHASE_SHIFT  # compare whole draws
     chasing = torch.le(draws, threshold - 1, out=torch.empty_like(random_dir))
     chasing &= is_code(grid.reshape(-1), C.ZOMBIE)
@@ -225,9 +224,7 @@ def angels_kill(world: World, rewards: Rewards):
 def _touches(grid: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
     """Zombies next to the agent (flat index ``agent`` in the flat ``grid``), ``[B]`` int64."""
     lay = layout(agent.shape[0], grid.device)
-    here = agent - lay.base
-    sides = torch.arange(len(OFFSETS), device=grid.device)
-    cells = lay.neighbour.take(here.view(-1, 1) * len(OFFSETS) + sides) + lay.base.view(-1, 1)
+    cells = lay.neighbour.index_select(0, agent - lay.base) + lay.base.view(-1, 1)
     return (grid.take(cells) == C.ZOMBIE).sum(1)  # [B, 4] neighbours, the own cell if outside
 
 

@@ -43,7 +43,7 @@ class Layout(NamedTuple):
     came: tuple  # per direction k, [N] uint8: k + 1 where a mob can come in moving k, else NEVER
     angel: tuple  # per direction k, [N] uint8: ANGEL where the neighbour k is inside, else NEVER
     chase: torch.Tensor  # [81 agent cells, 81 cells] uint8: chase direction, bits 0-1 / 2-3 by coin
-    neighbour: torch.Tensor  # [81 * 4] int64 in-env index of each neighbour (the cell if outside)
+    neighbour: torch.Tensor  # [81, 4] int64 in-env index of each neighbour (the cell if outside)
     cell_index: torch.Tensor  # [81] float32 0..80, to find the agent with a gemv
     ones: torch.Tensor  # [81] float32, to count per env with a gemv
     plane_codes: torch.Tensor  # [10] float32 cell codes 1..10 of the observation planes
@@ -121,7 +121,7 @@ def layout(batch: int, device: torch.device) -> Layout:
         came=tuple(tile([k + 1 if ok else NEVER for ok in inside[OPPOSITE[k]]]) for k in range(4)),
         angel=tuple(tile([C.ANGEL if ok else NEVER for ok in inside[k]]) for k in range(4)),
         chase=torch.tensor(chase, dtype=torch.uint8, device=device),
-        neighbour=torch.tensor(neighbour, device=device).view(-1),
+        neighbour=torch.tensor(neighbour, device=device),
         cell_index=torch.arange(C.N_CELLS, dtype=torch.float32, device=device),
         ones=torch.ones(C.N_CELLS, device=device),
         plane_codes=torch.arange(1, C.N_CODES, dtype=torch.float32, device=device),
