@@ -10,9 +10,8 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
+from obelisk.config import validate
 from obelisk.train.logging import RunLogger
-
-STAGES = ("train_agent", "train_worldmodel", "evaluate", "watch", "all")
 
 
 def _group_and_name(run_dir: str) -> tuple[str, str]:
@@ -63,8 +62,7 @@ def stage_evaluate(cfg: DictConfig, logger: RunLogger) -> dict:
 
 
 def run_stage(cfg: DictConfig) -> dict:
-    if cfg.stage not in STAGES:
-        raise ValueError(f"stage={cfg.stage!r} is unknown; choose one of {', '.join(STAGES)}")
+    validate(cfg)  # before anything is written
     torch.set_num_threads(max(1, min(torch.get_num_threads(), os.cpu_count() or 1)))
     os.makedirs(cfg.run_dir, exist_ok=True)
     logger = make_logger(cfg)

@@ -112,3 +112,13 @@ class Task:
 
 def test_task() -> Task:
     return Task.from_ascii(TEST_TASK_ASCII, name="test")
+
+
+def load_task_file(path: str) -> Task:
+    """Read an ASCII map file; ValueError names the file (and the row and column of a bad symbol)."""
+    try:
+        with open(path) as f:
+            text = f.read()
+    except OSError as err:
+        raise ValueError(f"map {str(path)!r}: cannot be read ({err.strerror})") from None
+    return Task.from_ascii(text, name=str(path))
