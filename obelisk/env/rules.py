@@ -6,15 +6,18 @@ in ``obelisk.env.reference`` implements the same rules one env at a time, and a
 test checks that both agree cell for cell.
 
 One step, in order: empty trees tick (and may fruit again), the agent acts, the
-mobs move, angels kill the zombies next to them, zombies next to the agent touch
-it. The step reward is clamped to [-10, 10].
+mobs move (all at once, each into a cell empty before the move that no other mob
+wants; a random move into a wall or the edge is a stay), angels kill the zombies
+next to them, the zombies left next to the agent touch it. The step reward is
+clamped to [-10, 10]. Every env holds exactly one agent (tasks guarantee it).
 
 Speed (batch 5000 on two CPU cores): the cells of the whole batch are one flat
 uint8 vector, masks are uint8 0/1 (on CPU, uint8 arithmetic runs ~10x faster than
 bool results of scalar compares or ``torch.where``), neighbours are offset views of
 a zero-padded copy compared with per-direction tables that fold in the grid's edges,
 the agent's action is one lookup in a table of its (action kind, carried block,
-target cell) cases (``obelisk.env.tables``), and few intermediates are allocated.
+target cell) cases (``obelisk.env.tables``), per-env counts are BLAS gemvs, and few
+intermediates are allocated. ``benchmarks/env_throughput.py`` measures it.
 """
 
 from dataclasses import dataclass
@@ -184,13 +187,15 @@ def _move(grid: torch.Tensor, direction: torch.Tensor) -> torch.Tensor:
     look(wish, 0, n).mul_(torch.lt(grid - C.ZOMBIE, 3, out=torch.empty_like(grid)))  # codes 2-4
     arrive = [torch.eq(look(wish, -off, n), came[k], out=torch.empty_like(grid))
               for k, off in enumerate(OFFSETS)]
-    free = is_code(arrive[0] + arrive[1] + arrive[2] + arrive[3], 1).bitwise_and_(is_code(grid, C.EMPTY))
-    source = torch.nn.functional.pad(grid, (PAD, PAD))
-    new = padded_empty(n, device)
-    look(new, 0, n).copy_(grid)
+    wanted = arrive[0] + arrive[1]
+    wanted += arrive[2]
+    wanted += arrive[3]
+    free = is_code(wanted, 1).bitwise_and_(is_code(grid, C.EMPTY))  # wanted by exactly one
+    new = torch.nn.functional.pad(grid, (PAD, PAD))
     moved = padded_empty(n, device)  # the code that moved into each cell, from one direction
     for k, off in enumerate(OFFSETS):
-        torch.mul(arrive[k].bitwise_and_(free), look(source, -off, n), out=look(moved, 0, n))
+        # ``new`` still holds each mover's code: a mover's cell changes only when it moves.
+        torch.mul(arrive[k].bitwise_and_(free), look(new, -off, n), out=look(moved, 0, n))
         look(new, 0, n).add_(look(moved, 0, n)).sub_(look(moved, off, n))  # in, and out of its cell
     return new
 
