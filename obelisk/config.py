@@ -99,7 +99,7 @@ class ThinkingConfig:
     train_mode: str = MISSING
     n_thinking_trials: int = MISSING
     trial_steps: int = MISSING
-    rewards: Dict[str, float] = field(default_factory=dict)
+    rewards: Dict[str, Optional[float]] = field(default_factory=dict)  # None: as in env
     blank: bool = False
 
 

@@ -9,6 +9,7 @@ import torch
 
 from obelisk.env import GridWorldEnv
 from obelisk.tasks import Task, test_task
+from obelisk.tasks.task import load_task_file
 from obelisk.thinking import make_thinking_env
 from obelisk.train.rollout import SUMMARY_KEYS, play_episode
 
@@ -46,22 +47,40 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
     }
 
 
-def load_models(cfg, agent=None, worldmodel=None, device="cpu"):
+def load_models(cfg, agent=None, worldmodel=None, device="cpu", need_worldmodel: bool | None = None):
     """The agent (default: ``eval.agent_checkpoint``) and, when thinking needs one, the world model."""
     from obelisk.agent import load_agent
 
     if agent is None:
         probe = GridWorldEnv([test_task()])
         agent, _ = load_agent(cfg.eval.agent_checkpoint, probe.observation_spec, probe.action_spec)
-    if worldmodel is None and cfg.thinking.mode in ("worldmodel", "encoded"):
+    if need_worldmodel is None:
+        need_worldmodel = cfg.thinking.mode in ("worldmodel", "encoded")
+    if worldmodel is None and need_worldmodel:
         from obelisk.worldmodel import load_worldmodel
 
-        worldmodel, _ = load_worldmodel(cfg.eval.worldmodel_checkpoint)
+        worldmodel, _ = load_worldmodel(cfg.eval.worldmodel_checkpoint, sizes=dict(cfg.worldmodel.sizes))
     return agent.to(device), (worldmodel.to(device) if worldmodel is not None else None)
 
 
-def evaluate_stage(cfg, agent=None, worldmodel=None, device="cpu") -> dict:
-    """``python run.py stage=evaluate``: writes ``results.json`` and ``trials.png`` in the run directory."""
+def results_table(results: list[dict]) -> str:
+    """A markdown table: one row per imagination, trial rewards and P(door open) per trial."""
+    n = len(results[0]["trial_reward"])
+    head = ["thinking"] + [f"reward t{k + 1}" for k in range(n)] + [f"door t{k + 1}" for k in range(n)]
+    rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in results:
+        doors = r["door_open"] or [None] * n
+        cells = [r["thinking"]] + [f"{v:.2f}" for v in r["trial_reward"]] + \
+            ["n/a" if v is None else f"{v:.3f}" for v in doors]
+        rows.append("| " + " | ".join(cells) + " |")
+    return "\n".join(rows) + "\n"
+
+
+def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu") -> dict:
+    """Evaluate each imagination in ``modes``; writes ``results.json``, ``results.md`` and ``trials.png``.
+
+    Returns the single result for one mode, else ``{"results": [...]}``.
+    """
     import json
     import os
 
@@ -69,16 +88,22 @@ def evaluate_stage(cfg, agent=None, worldmodel=None, device="cpu") -> dict:
 
     from obelisk.plots import plot_trials
 
-    agent, worldmodel = load_models(cfg, agent, worldmodel, device)
-    task = None
-    if cfg.eval.task_file:
-        with open(cfg.eval.task_file) as f:
-            task = Task.from_ascii(f.read(), name=str(cfg.eval.task_file))
+    needs = any(m in ("worldmodel", "encoded") for m in modes)
+    agent, worldmodel = load_models(cfg, agent, worldmodel, device, need_worldmodel=needs)
+    task = load_task_file(cfg.eval.task_file) if cfg.eval.task_file else None
     env_cfg = {"rewards": dict(cfg.env.rewards), "dynamics": dict(cfg.env.dynamics)}
-    result = evaluate(agent, env_cfg, OmegaConf.to_container(cfg.thinking), cfg.eval.n_envs,
-                      seed=int(cfg.seed), task=task, worldmodel=worldmodel, device=device)
+    results = []
+    for mode in modes:
+        thinking = dict(OmegaConf.to_container(cfg.thinking, resolve=True), mode=mode)
+        if mode != cfg.thinking.mode:
+            thinking.update(rewards={}, blank=False)
+        results.append(evaluate(agent, env_cfg, thinking, cfg.eval.n_envs, seed=int(cfg.seed),
+                                task=task, worldmodel=worldmodel, device=device))
+    out = results[0] if len(results) == 1 else {"results": results}
     with open(os.path.join(cfg.run_dir, "results.json"), "w") as f:
-        json.dump(result, f, indent=2)
-    plot_trials([result], os.path.join(cfg.run_dir, "trials.png"),
-                title=f"{task.name if task else 'test task'}: thinking={result['thinking']}")
-    return result
+        json.dump(out, f, indent=2)
+    with open(os.path.join(cfg.run_dir, "results.md"), "w") as f:
+        f.write(results_table(results))
+    plot_trials(results, os.path.join(cfg.run_dir, "trials.png"),
+                title=task.name if task else "test task")
+    return out

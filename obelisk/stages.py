@@ -42,7 +42,7 @@ def manifest(cfg: DictConfig, **extra) -> dict:
             "git_commit": commit, **extra}
 
 
-def stage_train_agent(cfg: DictConfig, logger: RunLogger) -> dict:
+def _train_agent(cfg: DictConfig, logger: RunLogger):
     from obelisk.agent import save_agent
     from obelisk.train.agent import train_agent
 
@@ -51,14 +51,67 @@ def stage_train_agent(cfg: DictConfig, logger: RunLogger) -> dict:
         trainer = train_agent(cfg, cfg.run_dir, logger, progress=bar)
     path = os.path.join(cfg.run_dir, "agent.pt")
     save_agent(path, trainer.agent, manifest(cfg, episodes=trainer.episode, **trainer.last_eval))
-    return {"agent": path, "episodes": trainer.episode}
+    return trainer.agent, {"agent": path, "episodes": trainer.episode}
 
 
-def stage_evaluate(cfg: DictConfig, logger: RunLogger) -> dict:
+def _train_worldmodel(cfg: DictConfig, logger: RunLogger, agent=None):
+    from obelisk.evaluate import load_models
+    from obelisk.train.worldmodel import train_worldmodel
+
+    if agent is None:
+        agent, _ = load_models(cfg, need_worldmodel=False)
+    model, metrics = train_worldmodel(cfg, agent, logger, cfg.run_dir)
+    return model, {"worldmodel": os.path.join(cfg.run_dir, cfg.worldmodel.checkpoint), **metrics}
+
+
+def _evaluate(cfg: DictConfig, modes, agent=None, worldmodel=None) -> dict:
     from obelisk.evaluate import evaluate_stage
     from obelisk.train.agent import resolve_device
 
-    return evaluate_stage(cfg, device=resolve_device(cfg.device))
+    return evaluate_stage(cfg, modes, agent=agent, worldmodel=worldmodel,
+                          device=resolve_device(cfg.device))
+
+
+def stage_train_agent(cfg: DictConfig, logger: RunLogger) -> dict:
+    return _train_agent(cfg, logger)[1]
+
+
+def stage_train_worldmodel(cfg: DictConfig, logger: RunLogger) -> dict:
+    return _train_worldmodel(cfg, logger)[1]
+
+
+def stage_evaluate(cfg: DictConfig, logger: RunLogger) -> dict:
+    return _evaluate(cfg, [cfg.thinking.mode])
+
+
+def stage_all(cfg: DictConfig, logger: RunLogger) -> dict:
+    """The main job: train the agent, then the world model, then evaluate every imagination."""
+    agent, _ = _train_agent(cfg, logger)
+    model, _ = _train_worldmodel(cfg, logger, agent)
+    modes = [cfg.thinking.mode] + [m for m in ("simulator", "encoded", "worldmodel")
+                                   if m != cfg.thinking.mode]
+    return _evaluate(cfg, modes, agent, model)
+
+
+def stage_watch(cfg: DictConfig, logger: RunLogger) -> dict:
+    from obelisk.evaluate import load_models
+    from obelisk.tasks import test_task
+    from obelisk.tasks.task import load_task_file
+    from obelisk.train.agent import resolve_device
+    from obelisk.watch import watch
+
+    device = resolve_device("cpu")  # one env: the CPU is fastest
+    agent, worldmodel = load_models(cfg, device=device)
+    task = load_task_file(cfg.eval.task_file) if cfg.eval.task_file else test_task()
+    env_cfg = {"rewards": dict(cfg.env.rewards), "dynamics": dict(cfg.env.dynamics)}
+    result = watch(agent, env_cfg, OmegaConf.to_container(cfg.thinking, resolve=True), task,
+                   int(cfg.seed), cfg.run_dir, worldmodel=worldmodel)
+    logger.log_gif("watch", result["gif"])
+    return result
+
+
+HANDLERS = {"train_agent": stage_train_agent, "train_worldmodel": stage_train_worldmodel,
+            "evaluate": stage_evaluate, "watch": stage_watch, "all": stage_all}
 
 
 def run_stage(cfg: DictConfig) -> dict:
@@ -67,10 +120,9 @@ def run_stage(cfg: DictConfig) -> dict:
     os.makedirs(cfg.run_dir, exist_ok=True)
     logger = make_logger(cfg)
     try:
-        handlers = {"train_agent": stage_train_agent, "evaluate": stage_evaluate}
-        if cfg.stage not in handlers:
+        if cfg.stage not in HANDLERS:
             raise NotImplementedError(f"stage={cfg.stage} is not built yet")
-        result = handlers[cfg.stage](cfg, logger)
+        result = HANDLERS[cfg.stage](cfg, logger)
     finally:
         logger.close()
     print(json.dumps(result))

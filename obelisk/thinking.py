@@ -195,6 +195,7 @@ def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trial
     ``rewards`` overrides rewards inside a simulator imagination only (the causal
     experiment); ``worldmodel`` is what ``obelisk.worldmodel.load_worldmodel`` returns.
     """
+    rewards = {k: v for k, v in (rewards or {}).items() if v is not None}  # None: as in env
     if mode not in IMAGINATIONS:
         raise ValueError(f"thinking mode {mode!r} is unknown; choose one of {', '.join(IMAGINATIONS)}")
     if mode == "none" or n_thinking_trials == 0:

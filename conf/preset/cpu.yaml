@@ -1,4 +1,6 @@
 # @package _global_
+defaults:
+  - override /worldmodel: small   # hidden 256/256 instead of the paper's 800/500
 # The default on a 2-core CPU: about 2 hours for the agent. Gives up, against the
 # paper: batch 500 (20 tasks x 25 replicas) instead of 5000, hidden 128, and
 # 300 pre-training episodes instead of 1000 (the compute budget note: a paper-sized

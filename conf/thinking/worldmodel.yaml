@@ -3,5 +3,10 @@ mode: worldmodel         # the imagination at evaluation: simulator | worldmodel
 train_mode: simulator    # the imagination while training the agent (the paper: simulator)
 n_thinking_trials: 3
 trial_steps: 30
-rewards: {}              # reward overrides inside the imagination only, e.g. {zombie_killed_by_angel: -4.0}
+rewards:                 # inside the imagination only (null: as in env), e.g. thinking.rewards.zombie_killed_by_angel=-4.0
+  zombie_killed: null
+  zombie_killed_by_angel: null
+  cow_killed: null
+  fruit: null
+  zombie_touch: null
 blank: false             # show all-zero observations while thinking (a baseline)

@@ -14,6 +14,8 @@ predictor:
   steps: 4000
   batch_size: 32
 data:
+  n_tasks: 20
+  batch: 500
   autoencoder_episodes: 2000
   predictor_episodes: 2000
   eval_episodes: 256
