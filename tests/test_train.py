@@ -95,3 +95,20 @@ def test_run_py_shows_the_composed_config():
     out = run_py("--cfg", "job").stdout
     for group in ("env:", "agent:", "worldmodel:", "curriculum:", "thinking:", "logger:"):
         assert group in out
+
+
+def test_main_job_end_to_end_on_the_smoke_preset(tmp_path):
+    """``python run.py`` (stage=all, thinking=worldmodel): agent, world model, evaluation, figures."""
+    import json
+
+    out = run_py("preset=smoke", "logger=csv", f"hydra.run.dir={tmp_path}").stdout
+    last = json.loads(out.strip().splitlines()[-1])
+    assert [r["thinking"] for r in last["results"]] == ["worldmodel", "simulator", "encoded"]
+    for name in ("agent.pt", "worldmodel.pt", "results.json", "results.md", "trials.png"):
+        assert (tmp_path / name).exists(), name
+    evaluated = run_py("stage=evaluate", "preset=smoke", "logger=none", "thinking=simulator",
+                       f"eval.agent_checkpoint={tmp_path / 'agent.pt'}",
+                       f"hydra.run.dir={tmp_path / 'eval'}").stdout
+    result = json.loads(evaluated.strip().splitlines()[-1])
+    assert set(result) == {"thinking", "n_envs", "trial_reward", "door_open"}
+    assert len(result["trial_reward"]) == 4 and result["n_envs"] == 16
