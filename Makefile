@@ -18,7 +18,7 @@ run: venv
 	$(PY) run.py $(ARGS)
 
 test: venv
-	OMP_NUM_THREADS=2 $(PY) -m pytest $(ARGS)
+	OMP_NUM_THREADS=1 $(PY) -m pytest $(ARGS)
 
 evaluate: venv
 	$(PY) run.py stage=evaluate $(ARGS)
