@@ -66,7 +66,9 @@ def test_truncates_after_max_steps():
     data = env.rollout(10, break_when_any_done=True)
     assert data.shape == (2, 4)
     assert data["next", "truncated"][:, -1].all() and not data["next", "terminated"].any()
-    assert data["next", "observation"][:, -1, C.END_OF_TRIAL].eq(1).all()
+    # Set on the observation the trial's last action is taken from, as in ThinkingEnv.
+    assert data["observation"][..., C.END_OF_TRIAL].tolist() == [[0.0, 0.0, 0.0, 1.0]] * 2
+    assert data["next", "observation"][:, -1, C.END_OF_TRIAL].eq(0).all()
 
 
 def test_same_seed_same_rollout_different_seed_different():

@@ -46,7 +46,7 @@ def agent_fields(reward: torch.Tensor, action: torch.Tensor, t: torch.Tensor, ma
     at = lambda index: index - C.BINARY_SIZE  # noqa: E731
     fields[:, at(C.PREV_REWARD)] = reward
     torch.div(t, max_steps, out=fields[:, at(C.TIME_FRACTION)])
-    torch.ge(t, max_steps, out=fields[:, at(C.END_OF_TRIAL)])
+    torch.eq(t, max_steps - 1, out=fields[:, at(C.END_OF_TRIAL)])  # before the last action, as ThinkingEnv
     return fields
 
 

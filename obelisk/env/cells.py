@@ -24,7 +24,7 @@ Agent input (``observation``, the paper's 837), float32:
 ``[817, 826)``        9      previous action, one-hot
 ``826``               1      time fraction (step / episode length)
 ``827``               1      last-trial flag (1 in the real trial)
-``828``               1      end-of-trial flag (1 on a trial's last step)
+``828``               1      end-of-trial flag (1 on the observation before a trial's last action)
 ``[829, 837)``        8      unused, always 0 (the paper's "unused inputs")
 ====================  =====  ==============================================
 """
