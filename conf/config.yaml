@@ -9,7 +9,8 @@ defaults:
   - curriculum: default
   - thinking: worldmodel
   - logger: wandb
-  - preset: cpu          # last, so that it overrides the groups and the keys below
+  - preset: cpu          # after the groups, so that it overrides them and the keys below
+  - experiment: null     # one of the paper's experiments (conf/experiment), overriding everything
 
 stage: all          # train_agent | train_worldmodel | evaluate | watch | all
 seed: 0
@@ -26,6 +27,7 @@ train:
 
 eval:
   n_envs: 5000
+  modes: null            # imaginations to compare side by side, e.g. [worldmodel, simulator, encoded]; null: thinking.mode
   task_file: null        # an ASCII map to evaluate instead of the test task
   agent_checkpoint: ${oc.env:OBELISK_AGENT_CKPT,checkpoints/cpu/agent.pt}
   worldmodel_checkpoint: ${oc.env:OBELISK_WM_CKPT,checkpoints/cpu/worldmodel.pt}

@@ -25,6 +25,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 STAGES = ("train_agent", "train_worldmodel", "evaluate", "watch", "all")
 THINKING_MODES = ("simulator", "worldmodel", "encoded", "none")
+EVAL_MODES = THINKING_MODES + ("blank",)  # blank: simulator thinking with all-zero observations
 TRAIN_THINKING_MODES = ("simulator", "none")  # training never thinks in a learned model
 ADVANTAGES = ("gae", "mc")
 WANDB_MODES = ("offline", "online")
@@ -123,6 +124,7 @@ class TrainConfig:
 @dataclass
 class EvalConfig:
     n_envs: int = MISSING
+    modes: Optional[List[str]] = None  # imaginations to compare; None: [thinking.mode]
     task_file: Optional[str] = None
     agent_checkpoint: str = MISSING
     worldmodel_checkpoint: str = MISSING
@@ -206,6 +208,9 @@ def validate(cfg: DictConfig) -> None:
     for key, (low, high) in RANGES.items():
         if not low <= OmegaConf.select(cfg, key) <= high:
             raise ValueError(f"{key}={OmegaConf.select(cfg, key)} must be in [{low}, {high}]")
+    for mode in cfg.eval.modes or ():
+        if mode not in EVAL_MODES:
+            raise ValueError(f"eval.modes holds {mode!r}; choose from {', '.join(EVAL_MODES)}")
     _check_names(cfg)
     _check_device(cfg.device)
     if cfg.eval.task_file is not None:

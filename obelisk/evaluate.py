@@ -95,8 +95,10 @@ def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu") -> dic
     results = []
     for mode in modes:
         thinking = dict(OmegaConf.to_container(cfg.thinking, resolve=True), mode=mode)
-        if mode != cfg.thinking.mode:
+        if mode != cfg.thinking.mode:  # the other imaginations are compared plain
             thinking.update(rewards={}, blank=False)
+        if mode == "blank":  # simulator thinking that shows nothing
+            thinking.update(mode="simulator", blank=True)
         results.append(evaluate(agent, env_cfg, thinking, cfg.eval.n_envs, seed=int(cfg.seed),
                                 task=task, worldmodel=worldmodel, device=device))
     out = results[0] if len(results) == 1 else {"results": results}

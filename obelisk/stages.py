@@ -51,6 +51,11 @@ def _train_agent(cfg: DictConfig, logger: RunLogger):
         trainer = train_agent(cfg, cfg.run_dir, logger, progress=bar)
     path = os.path.join(cfg.run_dir, "agent.pt")
     save_agent(path, trainer.agent, manifest(cfg, episodes=trainer.episode, **trainer.last_eval))
+    if os.path.isdir(os.path.join(cfg.run_dir, "csv")):  # Figure 4, from the evaluation logs
+        from obelisk.plots import plot_training_curve
+
+        plot_training_curve(os.path.join(cfg.run_dir, "csv"), os.path.join(cfg.run_dir, "figure4.png"),
+                            cfg.curriculum.pretrain_episodes)
     return trainer.agent, {"agent": path, "episodes": trainer.episode}
 
 
@@ -81,7 +86,7 @@ def stage_train_worldmodel(cfg: DictConfig, logger: RunLogger) -> dict:
 
 
 def stage_evaluate(cfg: DictConfig, logger: RunLogger) -> dict:
-    return _evaluate(cfg, [cfg.thinking.mode])
+    return _evaluate(cfg, list(cfg.eval.modes or [cfg.thinking.mode]))
 
 
 def stage_all(cfg: DictConfig, logger: RunLogger) -> dict:

@@ -1,0 +1,35 @@
+"""The paper's experiments as configs: each composes and validates; Table 2 runs as a sweep."""
+
+import json
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+from obelisk.agent import save_agent
+from obelisk.config import validate
+from obelisk.train.agent import AgentTrainer
+
+from conftest import CONF, run_py
+
+
+@pytest.mark.parametrize("experiment", ["figure4", "figure5", "table2", "baselines"])
+def test_experiment_configs_compose_and_validate(experiment, tmp_path):
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        cfg = compose("config", overrides=[f"experiment={experiment}", f"run_dir={tmp_path}"])
+    validate(cfg)
+    assert cfg.stage in ("train_agent", "evaluate")
+
+
+def test_table2_sweep_runs_one_evaluation_per_reward(smoke_cfg, tmp_path):
+    trainer = AgentTrainer(smoke_cfg(), str(tmp_path / "training.pt"))
+    trainer.step()
+    save_agent(str(tmp_path / "agent.pt"), trainer.agent, {"test": True})
+    run_py("-m", "experiment=table2", "preset=smoke", "logger=none",
+           f"eval.agent_checkpoint={tmp_path / 'agent.pt'}", f"hydra.sweep.dir={tmp_path / 'sweep'}")
+    rewards = []
+    for job in range(3):
+        result = json.loads((tmp_path / "sweep" / str(job) / "results.json").read_text())
+        assert result["thinking"] == "simulator" and len(result["door_open"]) == 4
+        overrides = (tmp_path / "sweep" / str(job) / ".hydra" / "overrides.yaml").read_text()
+        rewards.append(overrides.split("zombie_killed_by_angel=")[1].split()[0])
+    assert sorted(rewards) == ["-4.0", "0.0", "2.0"]
