@@ -66,6 +66,8 @@ class LossConfig:
     gamma: float = MISSING
     lmbda: float = MISSING
     max_grad_norm: float = MISSING
+    reward_scale: float = MISSING
+    advantage_norm: bool = MISSING
 
 
 @dataclass

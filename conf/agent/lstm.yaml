@@ -8,7 +8,9 @@ loss:
   advantage: gae        # gae | mc (Monte-Carlo returns, TD(1))
   gamma: 0.99
   lmbda: 1.0
-  max_grad_norm: 1.0
+  max_grad_norm: 5.0
+  reward_scale: 0.1     # rewards are multiplied by this for the loss only (returns of ~30 swamp the critic)
+  advantage_norm: true  # divide advantages by a running 5-95% range of returns (torchrl PercentileValueNorm)
 optim:
   _target_: torch.optim.Adam
   _partial_: true

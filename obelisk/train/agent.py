@@ -10,6 +10,7 @@ import os
 
 import torch
 from hydra.utils import instantiate
+from torchrl.modules import PercentileValueNorm
 from torchrl.objectives import A2CLoss, ValueEstimators
 
 from obelisk.env import GridWorldEnv
@@ -32,8 +33,9 @@ def make_loss(agent, cfg) -> A2CLoss:
     """TorchRL's A2C loss over the agent's heads, with the configured advantage estimator."""
     if cfg["advantage"] not in ESTIMATORS:
         raise ValueError(f"agent.loss.advantage={cfg['advantage']!r} is unknown; choose gae or mc")
+    norm = PercentileValueNorm() if cfg["advantage_norm"] else None
     loss = A2CLoss(agent.actor, agent.critic, entropy_coeff=cfg["entropy_coeff"],
-                   critic_coeff=cfg["critic_coeff"], loss_critic_type="l2")
+                   critic_coeff=cfg["critic_coeff"], loss_critic_type="l2", advantage_norm=norm)
     params = {"gamma": cfg["gamma"]}
     if cfg["advantage"] == "gae":
         params["lmbda"] = cfg["lmbda"]
@@ -87,6 +89,7 @@ class AgentTrainer:
         rollout = self._play(self.pool.tasks, self._episode_seed(self.episode), reuse=True)
         trial_return = rollout["next", "trial_return"][:, -1]
         self.pool.observe(trial_return.cpu())
+        rollout["next", "reward"] = rollout["next", "reward"] * self.cfg.agent.loss.reward_scale
         self.agent.embed_episodes(rollout)
         losses = self.loss(rollout)
         total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
@@ -129,7 +132,8 @@ class AgentTrainer:
 
     def save(self) -> None:
         payload = {"episode": self.episode, "agent": self.agent.state_dict(),
-                   "optim": self.optim.state_dict(), "pool": self.pool.state_dict()}
+                   "optim": self.optim.state_dict(), "pool": self.pool.state_dict(),
+                   "advantage_norm": self._advantage_norm_state()}
         save_checkpoint(self.checkpoint_path, payload, kind="agent_training", signature=self.signature())
 
     def load(self) -> None:
@@ -137,7 +141,13 @@ class AgentTrainer:
         self.agent.load_state_dict(state["agent"])
         self.optim.load_state_dict(state["optim"])
         self.pool.load_state_dict(state["pool"])
+        if state.get("advantage_norm") is not None and self.loss.advantage_norm is not None:
+            self.loss.advantage_norm.load_state_dict(state["advantage_norm"])
         self.episode = state["episode"]
+
+    def _advantage_norm_state(self):
+        norm = self.loss.advantage_norm
+        return None if norm is None else norm.state_dict()
 
     def step(self) -> dict:
         """One training episode, preceded by a generation event when due; metrics to log."""
