@@ -5,6 +5,7 @@ resumed from a checkpoint (agent, optimiser, task pool, episode counter) replays
 exactly what an uninterrupted run would have done, on CPU.
 """
 
+import json
 import math
 import os
 
@@ -135,6 +136,15 @@ class AgentTrainer:
                    "optim": self.optim.state_dict(), "pool": self.pool.state_dict(),
                    "advantage_norm": self._advantage_norm_state()}
         save_checkpoint(self.checkpoint_path, payload, kind="agent_training", signature=self.signature())
+        self._write_pool_history()
+
+    def _write_pool_history(self) -> None:
+        """The pool's replacement history and current tasks, readable beside the checkpoint."""
+        path = os.path.join(os.path.dirname(self.checkpoint_path), "curriculum.json")
+        with open(path + ".tmp", "w") as f:
+            json.dump({"episode": self.episode, "history": self.pool.history,
+                       "tasks": {t.name: t.to_ascii() for t in self.pool.tasks}}, f, indent=1)
+        os.replace(path + ".tmp", path)
 
     def load(self) -> None:
         state = load_checkpoint(self.checkpoint_path, "agent_training", self.signature())
