@@ -67,10 +67,10 @@ def main():
     iteration = timed(trainer.train_episode, args.iterations)
     network = timed(bare_network(trainer, batch, steps), args.iterations)
     env = trainer._env
-    rollout = timed(lambda: play_episode(env, trainer.agent.policy, steps), args.iterations)
+    rollout = timed(lambda: play_episode(env, trainer.agent.policy, steps, grad=True), args.iterations)
     random_policy = timed(lambda: env.rollout(steps, break_when_any_done=False), 1)
     rows = [("iteration (rollout + loss + backward + step)", iteration),
-            ("  rollout with the policy (no grad)", rollout),
+            ("  rollout with the policy (graph kept)", rollout),
             ("  rollout with random actions (env only)", random_policy),
             ("  loss + backward + step (the rest)", iteration - rollout),
             ("bare network forward + backward", network)]

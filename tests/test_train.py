@@ -112,3 +112,20 @@ def test_main_job_end_to_end_on_the_smoke_preset(tmp_path):
     result = json.loads(evaluated.strip().splitlines()[-1])
     assert set(result) == {"thinking", "n_envs", "trial_reward", "door_open"}
     assert len(result["trial_reward"]) == 4 and result["n_envs"] == 16
+
+
+def test_backprop_through_the_rollout_equals_rerunning_the_lstm(smoke_cfg, tmp_path):
+    """Training reuses the rollout's graph; the gradient is the one a recurrent re-run gives."""
+    trainer = AgentTrainer(smoke_cfg("agent.loss.advantage_norm=false"), str(tmp_path / "a.pt"))
+    rollout = trainer._play(trainer.pool.tasks, seed=3, reuse=False, grad=True)
+    replay = rollout.detach().clone()
+
+    def gradient(td):
+        losses = trainer.loss(td)
+        total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
+        grads = torch.autograd.grad(total, list(trainer.agent.parameters()))
+        return torch.cat([g.flatten() for g in grads])
+
+    fast = gradient(trainer.agent.next_embed(rollout))
+    rerun = gradient(trainer.agent.embed_episodes(replay))
+    assert torch.allclose(fast, rerun, rtol=1e-4, atol=1e-6)

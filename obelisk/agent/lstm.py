@@ -3,8 +3,9 @@
 The LSTM reads the 837-value agent input and writes ``embed``; a linear policy
 head and a linear value head read ``embed``. In a rollout the LSTM steps one
 observation at a time (its state travels in the tensordict, reset by
-``is_init``); for the loss it is re-run over whole episodes in recurrent mode
-with gradients, once, and both heads read that ``embed``.
+``is_init``). Training keeps the rollout's autograd graph, so the loss reads the
+rollout's own ``embed`` and backpropagates through time without a second LSTM
+pass (``embed_episodes`` re-runs it in recurrent mode, for a rollout without one).
 
 >>> from obelisk.env import GridWorldEnv
 >>> from obelisk.tasks import test_task
@@ -48,13 +49,17 @@ class LSTMActorCritic(nn.Module):
         return TransformedEnv(env, Compose(InitTracker(), self.lstm.make_tensordict_primer()))
 
     def embed_episodes(self, rollout: TensorDictBase) -> TensorDictBase:
-        """Re-run the LSTM over ``[B, T]`` episodes with gradients; set ``embed`` and ``("next", "embed")``.
-
-        The next step's embedding is the following step's; after the last step
-        of an episode (terminal, never bootstrapped) it is zero.
-        """
+        """Re-run the LSTM over ``[B, T]`` episodes with gradients, then ``next_embed``."""
         with set_recurrent_mode(True):
             self.lstm(rollout)
+        return self.next_embed(rollout)
+
+    @staticmethod
+    def next_embed(rollout: TensorDictBase) -> TensorDictBase:
+        """Set ``("next", "embed")``: the following step's embedding; zero after the last step.
+
+        The last step of an episode is terminal (never bootstrapped), so its zero is never used.
+        """
         embed = rollout["embed"]
         rollout["next", "embed"] = torch.cat([embed[:, 1:], torch.zeros_like(embed[:, :1])], dim=1)
         return rollout

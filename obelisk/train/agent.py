@@ -74,7 +74,7 @@ class AgentTrainer:
         env = make_thinking_env(real, th.train_mode, seed, th.n_thinking_trials, th.trial_steps)
         return self.agent.wrap_env(env)
 
-    def _play(self, tasks, seed: int, reuse: bool):
+    def _play(self, tasks, seed: int, reuse: bool, grad: bool = False):
         if not reuse or self._env_tasks != tasks:
             env = self._thinking_env(tasks, seed)
             if reuse:
@@ -82,16 +82,15 @@ class AgentTrainer:
         env = self._env if reuse else env
         env.set_seed(seed)
         torch.manual_seed(seed)
-        with torch.no_grad():
-            return play_episode(env, self.agent.policy, env.base_env.total_steps)
+        return play_episode(env, self.agent.policy, env.base_env.total_steps, grad=grad)
 
     # -- one episode, one generation event -------------------------------------
     def train_episode(self) -> dict:
-        rollout = self._play(self.pool.tasks, self._episode_seed(self.episode), reuse=True)
+        rollout = self._play(self.pool.tasks, self._episode_seed(self.episode), reuse=True, grad=True)
         trial_return = rollout["next", "trial_return"][:, -1]
         self.pool.observe(trial_return.cpu())
         rollout["next", "reward"] = rollout["next", "reward"] * self.cfg.agent.loss.reward_scale
-        self.agent.embed_episodes(rollout)
+        self.agent.next_embed(rollout)  # the rollout's own embeddings, graph included
         losses = self.loss(rollout)
         total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
         if not torch.isfinite(total):

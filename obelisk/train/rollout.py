@@ -11,18 +11,22 @@ from tensordict import TensorDictBase
 from torchrl.envs import EnvBase
 from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 
-# What the A2C loss reads (the LSTM is re-run from these in recurrent mode).
-LOSS_KEYS = ("observation", "action", "is_init", "recurrent_state_h", "recurrent_state_c",
+# What the A2C loss reads (``embed`` with its graph when the episode is played with gradients).
+LOSS_KEYS = ("observation", "embed", "action", "is_init", "recurrent_state_h", "recurrent_state_c",
              ("next", "reward"), ("next", "done"), ("next", "terminated"), ("next", "truncated"),
              ("next", "trial_return"), ("next", "trial_door_open"))
 SUMMARY_KEYS = (("next", "trial_return"), ("next", "trial_door_open"))
 
 
 def play_episode(env: EnvBase, policy, n_steps: int, keep=LOSS_KEYS,
-                 exploration=ExplorationType.RANDOM) -> TensorDictBase:
-    """``[B, n_steps]`` tensordict of the ``keep`` keys of an episode from ``env.reset()``."""
+                 exploration=ExplorationType.RANDOM, grad: bool = False) -> TensorDictBase:
+    """``[B, n_steps]`` tensordict of the ``keep`` keys of an episode from ``env.reset()``.
+
+    ``grad=True`` keeps the policy's autograd graph (a loss can then backpropagate
+    through the whole episode without re-running the network).
+    """
     steps = []
-    with set_exploration_type(exploration):
+    with set_exploration_type(exploration), torch.set_grad_enabled(grad):
         td = env.reset()
         for _ in range(n_steps):
             td = env.step(policy(td))
