@@ -1,6 +1,6 @@
 # Two commands for a fresh machine: `make run` (the main job) and `make test` (the suite).
-# Both create .venv if missing. TORCH pins the CPU wheel; a GPU user runs
-# `make TORCH="torch==2.13.0 --index-url https://download.pytorch.org/whl/cu126" venv` or installs torch first.
+# Both create .venv if missing. TORCH pins the CPU wheel; a GPU user passes the CUDA build
+# (TORCH="torch==2.13.0 <index option from PyTorch's install selector>") or installs torch into .venv first.
 PYTHON ?= python3
 VENV ?= .venv
 TORCH ?= torch==2.13.0

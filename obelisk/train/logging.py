@@ -28,7 +28,11 @@ class RunLogger:
                                      group=group, config=config, log_env_packages=False)
             self.loggers.append(self.wandb)
         elif backend == "tensorboard":
-            self.loggers.append(TensorboardLogger(exp_name=name, log_dir=os.path.join(run_dir, "tb")))
+            try:
+                self.loggers.append(TensorboardLogger(exp_name=name, log_dir=os.path.join(run_dir, "tb")))
+            except ImportError:
+                raise ValueError("logger=tensorboard needs the tensorboard package: "
+                                 "pip install -e '.[tensorboard]'") from None
 
     def log(self, metrics: dict, step: int) -> None:
         for logger in self.loggers:
