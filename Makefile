@@ -5,12 +5,14 @@ PYTHON ?= python3
 VENV ?= .venv
 TORCH ?= torch==2.13.0
 PY := $(VENV)/bin/python
+# This machine kind keeps the CPU wheel of torch on disk; say so even where PIP_FIND_LINKS is unset.
+WHEELS := $(if $(wildcard /opt/wheels),--find-links /opt/wheels,)
 
 .PHONY: venv run test evaluate bench clean
 venv: $(VENV)/.installed
 $(VENV)/.installed: pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q $(TORCH)
+	$(PY) -m pip install -q $(WHEELS) $(TORCH)
 	$(PY) -m pip install -q -e ".[test]"
 	touch $@
 
