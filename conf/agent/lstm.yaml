@@ -8,9 +8,10 @@ loss:
   advantage: gae        # gae | mc (Monte-Carlo returns, TD(1))
   gamma: 0.99
   lmbda: 1.0
-  max_grad_norm: 5.0
-  reward_scale: 0.1     # rewards are multiplied by this for the loss only (returns of ~30 swamp the critic)
-  advantage_norm: true  # divide advantages by a running 5-95% range of returns (torchrl PercentileValueNorm)
+  max_grad_norm: 1.0
+  reward_scale: 1.0      # rewards are multiplied by this for the loss only
+  advantage_norm: false  # divide advantages by a running 5-95% range of returns (torchrl PercentileValueNorm);
+                         # with reward_scale 0.1 it left the policy near uniform after 200 cpu episodes
 optim:
   _target_: torch.optim.Adam
   _partial_: true

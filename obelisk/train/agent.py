@@ -173,6 +173,8 @@ def train_agent(cfg, run_dir: str, logger, progress=None) -> AgentTrainer:
     trainer = AgentTrainer(cfg, os.path.join(run_dir, "agent_training.pt"))
     if cfg.resume and os.path.exists(trainer.checkpoint_path):
         trainer.load()
+        if progress is not None:
+            progress.update(trainer.episode)
     train = cfg.train
     while trainer.episode < train.episodes:
         metrics = trainer.step()
