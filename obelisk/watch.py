@@ -54,7 +54,7 @@ def frames_as_text(rec: TrialRecorder, n_thinking: int) -> list[str]:
         blocks = []
         for k in range(len(rec.seen)):
             kind = "imagined" if k < n_thinking else "real"
-            head = f"trial {k + 1} {kind}".ljust(12)
+            head = f"{k + 1}: {kind}".ljust(12)
             lines = [head[:12]] + [s + "   " for s in ascii_grid(rec.seen[k][step])]
             if k < n_thinking:
                 lines += ["truth".ljust(12)] + [s + "   " for s in ascii_grid(rec.true[k][step])]

@@ -18,7 +18,7 @@ def test_watch_writes_a_gif_with_a_frame_per_step(tmp_path, capsys):
     with Image.open(result["gif"]) as gif:
         assert gif.n_frames == 31 == result["frames"]
     printed = capsys.readouterr().out
-    assert printed.count("step ") == 31 and "trial 4 real" in printed and "truth" in printed
+    assert printed.count("step ") == 31 and "4: real" in printed and "truth" in printed
     assert len(result["reward_seen"]) == 4
 
 
