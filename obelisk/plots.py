@@ -90,6 +90,13 @@ def animate_trials(recorder, n_thinking: int, path: str, fps: int = 3) -> str:
         axes[0][k].set_title(f"trial {k + 1} ({kind})\nreward {recorder.reward_seen[k]:.1f}", fontsize=8)
         if k < n_thinking:
             axes[1][k].set_title(f"truth: reward {recorder.reward_true[k]:.1f}", fontsize=8)
+    from matplotlib.patches import Patch
+
+    from obelisk.env.cells import NAMES
+
+    legend = [Patch(color=CELL_COLOURS[code], label=name.replace("_", " ")) for code, name in NAMES.items()]
+    fig.legend(handles=legend, loc="lower center", ncol=5, fontsize=7, frameon=False)
+    fig.subplots_adjust(bottom=0.16)
     n_frames = len(recorder.seen[0])
 
     def draw(step):
