@@ -1,0 +1,94 @@
+env:
+  rewards:
+    zombie_killed: 2.0
+    zombie_killed_by_angel: 2.0
+    cow_killed: 1.0
+    fruit: 1.0
+    zombie_touch: -1.0
+  dynamics:
+    zombie_chase_p: 0.5
+    regrow_steps: 10
+agent:
+  net:
+    _target_: obelisk.agent.LSTMActorCritic
+    hidden_size: 128
+  loss:
+    entropy_coeff: 0.01
+    critic_coeff: 0.5
+    advantage: gae
+    gamma: 0.99
+    lmbda: 1.0
+    max_grad_norm: 1.0
+    reward_scale: 1.0
+    advantage_norm: false
+  optim:
+    _target_: torch.optim.Adam
+    _partial_: true
+    lr: 0.001
+worldmodel:
+  sizes:
+    hidden_autoencoder: 256
+    hidden_predictor: 256
+    latent_bits: 12
+  autoencoder:
+    steps: 6000
+    lr: 0.001
+    batch_size: 256
+    reward_weight: 1.0
+  predictor:
+    steps: 4000
+    lr: 0.0005
+    batch_size: 32
+    grad_clip: 1.0
+  data:
+    n_tasks: 20
+    batch: 500
+    autoencoder_episodes: 2000
+    predictor_episodes: 2000
+    eval_episodes: 256
+  checkpoint: worldmodel.pt
+curriculum:
+  _target_: obelisk.curriculum.TaskPool
+  n_tasks: 20
+  replicas: 25
+  pretrain_episodes: 300
+  generate_every: 10
+  replace_fraction: 0.1
+  withheld:
+  - zombie
+  - angel
+  - killer
+thinking:
+  mode: simulator
+  train_mode: simulator
+  n_thinking_trials: 3
+  trial_steps: 30
+  rewards:
+    zombie_killed: null
+    zombie_killed_by_angel: null
+    cow_killed: null
+    fruit: null
+    zombie_touch: null
+  blank: false
+logger:
+  backend: csv
+  csv: true
+  mode: offline
+  project: obelisk
+stage: train_agent
+seed: 0
+device: auto
+resume: true
+run_dir: ${hydra:runtime.output_dir}
+train:
+  episodes: 3000
+  eval_every: 100
+  eval_envs: 1000
+  checkpoint_every: 50
+  log_every: 10
+eval:
+  n_envs: 5000
+  modes: null
+  task_file: null
+  agent_checkpoint: ${oc.env:OBELISK_AGENT_CKPT,checkpoints/cpu/agent.pt}
+  worldmodel_checkpoint: ${oc.env:OBELISK_WM_CKPT,checkpoints/cpu/worldmodel.pt}
