@@ -1,5 +1,6 @@
 """Agent training: one A2C step learns, resume is exact, bad losses stop cleanly, run.py works."""
 
+import io
 import os
 import signal
 import subprocess
@@ -44,6 +45,25 @@ def test_resume_replays_an_uninterrupted_run_exactly(smoke_cfg, tmp_path):
     for key, value in _weights(straight).items():
         assert torch.equal(value, resumed.agent.state_dict()[key]), key
     assert [t.to_ascii() for t in straight.pool.tasks] == [t.to_ascii() for t in resumed.pool.tasks]
+
+
+def test_a_resumed_run_counts_its_rate_from_the_resumed_episode(smoke_cfg, tmp_path):
+    from tqdm import tqdm
+
+    from obelisk.train.agent import train_agent
+
+    class NoLogger:
+        def log(self, metrics, step):
+            pass
+
+    first = AgentTrainer(smoke_cfg(), str(tmp_path / "agent_training.pt"))
+    first.step()
+    first.save()
+    cfg = smoke_cfg("resume=true", "train.episodes=3", "train.eval_every=100")
+    with tqdm(total=3, file=io.StringIO()) as bar:
+        trainer = train_agent(cfg, str(tmp_path), NoLogger(), progress=bar)
+        # The ETA comes from (n - initial) / elapsed: resumed episodes must not count as new.
+        assert (bar.initial, bar.n, trainer.episode) == (1, 3, 3)
 
 
 def test_non_finite_loss_stops_and_keeps_the_last_checkpoint(smoke_cfg, tmp_path):

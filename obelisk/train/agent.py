@@ -173,8 +173,9 @@ def train_agent(cfg, run_dir: str, logger, progress=None) -> AgentTrainer:
     trainer = AgentTrainer(cfg, os.path.join(run_dir, "agent_training.pt"))
     if cfg.resume and os.path.exists(trainer.checkpoint_path):
         trainer.load()
-        if progress is not None:
-            progress.update(trainer.episode)
+        if progress is not None:  # start the bar at the resumed episode, so the rate and ETA
+            progress.initial = progress.n = progress.last_print_n = trainer.episode  # count new ones
+            progress.refresh()
     train = cfg.train
     while trainer.episode < train.episodes:
         metrics = trainer.step()
