@@ -1,7 +1,8 @@
 """Training throughput: one A2C iteration against the bare network it trains.
 
-``iteration_s``: one training episode of ``AgentTrainer.step`` (thinking rollout of
-120 steps with the policy, then the A2C loss, backward and an Adam step).
+``iteration_s``: one training episode of ``AgentTrainer.train_episode`` (thinking rollout
+of 120 steps with the policy, then the A2C loss, backward and an Adam step), with the
+configured ``agent.loss.gradient``; both ways of getting the LSTM's graph are timed.
 ``network_fwd_bwd_s``: the bare LSTM actor-critic, forward and backward over the
 same batch and 120 steps of random input, in the same process. ``overhead`` is
 their ratio. The breakdown says where the rest goes.
@@ -12,6 +13,7 @@ their ratio. The breakdown says where the rest goes.
 import argparse
 import json
 import os
+import statistics
 import time
 
 import torch
@@ -30,6 +32,24 @@ def timed(fn, iterations: int) -> float:
     for _ in range(iterations):
         fn()
     return (time.perf_counter() - start) / iterations
+
+
+def interleaved(trainer, iterations: int) -> dict:
+    """Median seconds of ``train_episode`` per ``agent.loss.gradient``, the two alternating.
+
+    Alternating (not one block each) keeps the machine's drift out of their ratio:
+    timings here vary by 20-40% over a minute.
+    """
+    configured, times = trainer.cfg.agent.loss.gradient, {"rollout": [], "recompute": []}
+    for i in range(iterations + 1):
+        for gradient in times:
+            trainer.cfg.agent.loss.gradient = gradient
+            start = time.perf_counter()
+            trainer.train_episode()
+            if i > 0:  # the first round warms up
+                times[gradient].append(time.perf_counter() - start)
+    trainer.cfg.agent.loss.gradient = configured
+    return {gradient: statistics.median(t) for gradient, t in times.items()}
 
 
 def bare_network(trainer, batch: int, steps: int):
@@ -64,15 +84,20 @@ def main():
     trainer = AgentTrainer(cfg, "/tmp/obelisk-bench/unused.pt")
     batch = trainer.pool.n_tasks * trainer.pool.replicas
     steps = cfg.thinking.trial_steps * (cfg.thinking.n_thinking_trials + 1)
-    iteration = timed(trainer.train_episode, args.iterations)
+    iterations, configured = interleaved(trainer, args.iterations), cfg.agent.loss.gradient
+    iteration = iterations[configured]  # the configured default
     network = timed(bare_network(trainer, batch, steps), args.iterations)
     env = trainer._env
     rollout = timed(lambda: play_episode(env, trainer.agent.policy, steps, grad=True), args.iterations)
+    no_graph = timed(lambda: play_episode(env, trainer.agent.policy, steps), args.iterations)
     random_policy = timed(lambda: env.rollout(steps, break_when_any_done=False), 1)
-    rows = [("iteration (rollout + loss + backward + step)", iteration),
+    rows = [("iteration, gradient=rollout", iterations["rollout"]),
             ("  rollout with the policy (graph kept)", rollout),
-            ("  rollout with random actions (env only)", random_policy),
-            ("  loss + backward + step (the rest)", iteration - rollout),
+            ("  loss + backward + step (the rest)", iterations["rollout"] - rollout),
+            ("iteration, gradient=recompute", iterations["recompute"]),
+            ("  rollout with the policy (no graph)", no_graph),
+            ("  fused LSTM re-run + loss + backward + step", iterations["recompute"] - no_graph),
+            ("rollout with random actions (env only)", random_policy),
             ("bare network forward + backward", network)]
     print(f"batch {batch}, hidden {trainer.agent.hidden_size}, {steps} steps, "
           f"{args.threads} threads")
@@ -80,7 +105,11 @@ def main():
         print(f"{name:<48} {seconds:8.3f} s")
     print(json.dumps({"batch": batch, "hidden": trainer.agent.hidden_size, "threads": args.threads,
                       "iteration_s": round(iteration, 4), "network_fwd_bwd_s": round(network, 4),
-                      "rollout_s": round(rollout, 4), "env_only_rollout_s": round(random_policy, 4),
+                      "gradient": configured,
+                      "iteration_rollout_s": round(iterations["rollout"], 4),
+                      "iteration_recompute_s": round(iterations["recompute"], 4),
+                      "rollout_s": round(rollout, 4), "no_graph_rollout_s": round(no_graph, 4),
+                      "env_only_rollout_s": round(random_policy, 4),
                       "overhead": round(iteration / network, 3)}))
 
 

@@ -28,6 +28,7 @@ THINKING_MODES = ("simulator", "worldmodel", "encoded", "none")
 EVAL_MODES = THINKING_MODES + ("blank",)  # blank: simulator thinking with all-zero observations
 TRAIN_THINKING_MODES = ("simulator", "none")  # training never thinks in a learned model
 ADVANTAGES = ("gae", "mc")
+GRADIENTS = ("rollout", "recompute")  # how the loss gets the LSTM's graph (conf/agent/lstm.yaml)
 WANDB_MODES = ("offline", "online")
 
 
@@ -68,6 +69,7 @@ class LossConfig:
     max_grad_norm: float = MISSING
     reward_scale: float = MISSING
     advantage_norm: bool = MISSING
+    gradient: str = MISSING
 
 
 @dataclass
@@ -169,6 +171,7 @@ def _choices() -> dict:
 
     return {"stage": STAGES, "thinking.mode": THINKING_MODES,
             "thinking.train_mode": TRAIN_THINKING_MODES, "agent.loss.advantage": ADVANTAGES,
+            "agent.loss.gradient": GRADIENTS,
             "logger.backend": BACKENDS, "logger.mode": WANDB_MODES}
 
 

@@ -149,3 +149,16 @@ def test_backprop_through_the_rollout_equals_rerunning_the_lstm(smoke_cfg, tmp_p
     fast = gradient(trainer.agent.next_embed(rollout))
     rerun = gradient(trainer.agent.embed_episodes(replay))
     assert torch.allclose(fast, rerun, rtol=1e-4, atol=1e-6)
+
+
+def test_recomputing_the_lstm_trains_like_backpropagating_through_the_rollout(smoke_cfg, tmp_path):
+    """``agent.loss.gradient=recompute`` (no graph while playing, one fused LSTM pass after)."""
+    weights = []
+    for gradient in ("rollout", "recompute"):
+        trainer = AgentTrainer(smoke_cfg(f"agent.loss.gradient={gradient}"), str(tmp_path / "a.pt"))
+        before = _weights(trainer)
+        trainer.step()
+        weights.append(_weights(trainer))
+    for key in before:
+        assert not torch.equal(before[key], weights[1][key]), key
+        assert torch.allclose(weights[0][key], weights[1][key], rtol=1e-4, atol=1e-5), key

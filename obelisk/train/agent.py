@@ -86,11 +86,16 @@ class AgentTrainer:
 
     # -- one episode, one generation event -------------------------------------
     def train_episode(self) -> dict:
-        rollout = self._play(self.pool.tasks, self._episode_seed(self.episode), reuse=True, grad=True)
+        keep_graph = self.cfg.agent.loss.gradient == "rollout"
+        rollout = self._play(self.pool.tasks, self._episode_seed(self.episode), reuse=True,
+                             grad=keep_graph)
         trial_return = rollout["next", "trial_return"][:, -1]
         self.pool.observe(trial_return.cpu())
         rollout["next", "reward"] = rollout["next", "reward"] * self.cfg.agent.loss.reward_scale
-        self.agent.next_embed(rollout)  # the rollout's own embeddings, graph included
+        if keep_graph:
+            self.agent.next_embed(rollout)  # the rollout's own embeddings, graph included
+        else:
+            self.agent.embed_episodes(rollout)  # one fused LSTM pass: the same gradient
         losses = self.loss(rollout)
         total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
         if not torch.isfinite(total):
