@@ -8,10 +8,9 @@ import sys
 import torch
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
-from tqdm import tqdm
 
 from obelisk.config import validate
-from obelisk.train.logging import RunLogger
+from obelisk.train.logging import RunLogger, progress_bar
 
 
 def _group_and_name(run_dir: str) -> tuple[str, str]:
@@ -46,8 +45,7 @@ def _train_agent(cfg: DictConfig, logger: RunLogger):
     from obelisk.agent import save_agent
     from obelisk.train.agent import train_agent
 
-    with tqdm(total=cfg.train.episodes, desc="agent", unit="ep", dynamic_ncols=True,
-              mininterval=1 if sys.stderr.isatty() else 30) as bar:
+    with progress_bar(total=cfg.train.episodes, desc="agent", unit="ep") as bar:
         trainer = train_agent(cfg, cfg.run_dir, logger, progress=bar)
     path = os.path.join(cfg.run_dir, "agent.pt")
     save_agent(path, trainer.agent, manifest(cfg, episodes=trainer.episode, **trainer.last_eval))

@@ -196,3 +196,21 @@ def test_collection_with_a_policy_module_splits_trials():
     assert data.episode.tolist() == [0, 0, 1, 1, 2, 2, 3, 3, 4, 4]
     assert data.trial.tolist() == [0, 1] * 5
     assert torch.equal(data.obs[0, -1], data.obs[1, 0])  # trial 1 goes on from trial 0
+
+
+def test_training_steps_run_through_the_progress_bar():
+    """The main job shows E/D's and P's steps with their rate and time left."""
+    from obelisk.worldmodel import train_predictor
+
+    env = GridWorldEnv([Task.from_ascii(SMALL_MAP)], replicas=4, max_steps=5, seed=0)
+    data = collect_transitions(env, None, 8, withheld=WITHHELD)
+    shown = []
+
+    def bar(iterable, desc, unit):
+        shown.append((desc, len(iterable)))
+        return iterable
+
+    model = tiny_model()
+    train_autoencoder(model, data, steps=3, lr=1e-3, batch_size=8, progress=bar)
+    train_predictor(model, data, steps=2, lr=1e-3, batch_size=2, progress=bar)
+    assert shown == [("world model E/D", 3), ("world model P", 2)]

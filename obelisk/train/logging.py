@@ -5,10 +5,18 @@ one Hydra sweep share a wandb group, and the whole resolved config is logged.
 """
 
 import os
+import sys
 
 from torchrl.record.loggers import CSVLogger, TensorboardLogger, WandbLogger
+from tqdm import tqdm
 
 BACKENDS = ("wandb", "csv", "tensorboard", "none")
+
+
+def progress_bar(iterable=None, **kwargs) -> tqdm:
+    """A tqdm bar with its rate and time left; redrawn every second in a terminal, every 30 s in a log."""
+    kwargs.setdefault("mininterval", 1 if sys.stderr.isatty() else 30)
+    return tqdm(iterable, dynamic_ncols=True, **kwargs)
 
 
 class RunLogger:

@@ -14,6 +14,7 @@ from obelisk.env import GridWorldEnv
 from obelisk.tasks import test_task
 from obelisk.tasks.generate import random_tasks
 from obelisk.thinking import make_thinking_env
+from obelisk.train.logging import progress_bar
 from obelisk.worldmodel import (WorldModel, collect_transitions, evaluate_worldmodel,
                                 save_worldmodel, train_autoencoder, train_predictor)
 
@@ -50,10 +51,12 @@ def train_worldmodel(cfg, agent, logger, run_dir: str) -> tuple[WorldModel, dict
     ae, pr, data = wm.autoencoder, wm.predictor, wm.data
     train_autoencoder(model, _episodes(agent, cfg, data.autoencoder_episodes, seed + 11),
                       ae.steps, ae.lr, ae.batch_size, reward_weight=ae.reward_weight, seed=seed,
-                      log_every=max(1, ae.steps // 20), log=_logged(logger, "worldmodel/ae"))
+                      log_every=max(1, ae.steps // 20), log=_logged(logger, "worldmodel/ae"),
+                      progress=progress_bar)
     train_predictor(model, _episodes(agent, cfg, data.predictor_episodes, seed + 12),
                     pr.steps, pr.lr, pr.batch_size, grad_clip=pr.grad_clip, seed=seed,
-                    log_every=max(1, pr.steps // 20), log=_logged(logger, "worldmodel/p", ae.steps))
+                    log_every=max(1, pr.steps // 20), log=_logged(logger, "worldmodel/p", ae.steps),
+                    progress=progress_bar)
     metrics = {}
     for name, test in (("heldout", False), ("test_task", True)):
         held = _episodes(agent, cfg, data.eval_episodes, seed + 13 + test, test=test)

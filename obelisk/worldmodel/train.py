@@ -24,6 +24,7 @@ from collections.abc import Callable
 
 import torch
 from torch.nn import functional as F
+from tqdm import tqdm
 
 from obelisk.worldmodel.data import TrialData
 from obelisk.worldmodel.nets import WorldModel, bits_to_index
@@ -33,6 +34,12 @@ LogFn = Callable[[int, dict], None]
 
 def _device(model: torch.nn.Module) -> torch.device:
     return next(model.parameters()).device
+
+
+def _steps(steps: int, progress, desc: str):
+    """``1..steps``, through the progress bar factory when one is given."""
+    return range(1, steps + 1) if progress is None else progress(range(1, steps + 1), desc=desc,
+                                                                  unit="step")
 
 
 def autoencoder_loss(model: WorldModel, obs, action, reward, next_obs, reward_weight: float = 1.0):
@@ -46,15 +53,19 @@ def autoencoder_loss(model: WorldModel, obs, action, reward, next_obs, reward_we
 
 def train_autoencoder(model: WorldModel, data: TrialData, steps: int, lr: float, batch_size: int,
                       reward_weight: float = 1.0, seed: int = 0, log_every: int = 0,
-                      log: LogFn | None = None) -> list[dict]:
-    """Adam on E and D over uniformly drawn transitions. Returns the logged losses."""
+                      log: LogFn | None = None, progress: Callable[..., tqdm] | None = None
+                      ) -> list[dict]:
+    """Adam on E and D over uniformly drawn transitions. Returns the logged losses.
+
+    ``progress``: a tqdm-like factory (``obelisk.train.logging.progress_bar``) to show the steps.
+    """
     device, steps_per_trial = _device(model), data.trial_steps
     params = [*model.encoder.parameters(), *model.decoder.parameters()]
     optimiser = torch.optim.Adam(params, lr=lr)
     generator = torch.Generator().manual_seed(seed)
     model.train()
     history = []
-    for step in range(1, steps + 1):
+    for step in _steps(steps, progress, "world model E/D"):
         flat = torch.randint(data.n_transitions, (batch_size,), generator=generator)
         batch = data.transitions(flat // steps_per_trial, flat % steps_per_trial, device)
         loss, parts = autoencoder_loss(model, *batch, reward_weight=reward_weight)
@@ -88,7 +99,8 @@ def latent_targets(model: WorldModel, data: TrialData, chunk_trials: int = 256) 
 
 def train_predictor(model: WorldModel, data: TrialData, steps: int, lr: float, batch_size: int,
                     grad_clip: float = 1.0, seed: int = 0, log_every: int = 0,
-                    log: LogFn | None = None, targets: torch.Tensor | None = None) -> list[dict]:
+                    log: LogFn | None = None, targets: torch.Tensor | None = None,
+                    progress: Callable[..., tqdm] | None = None) -> list[dict]:
     """Adam on P alone, on ``batch_size`` whole trials a step, against E's latents."""
     device = _device(model)
     targets = latent_targets(model, data) if targets is None else targets
@@ -96,7 +108,7 @@ def train_predictor(model: WorldModel, data: TrialData, steps: int, lr: float, b
     generator = torch.Generator().manual_seed(seed)
     model.predictor.train()
     history = []
-    for step in range(1, steps + 1):
+    for step in _steps(steps, progress, "world model P"):
         index = torch.randint(len(data), (batch_size,), generator=generator)
         obs, action, _ = data.trials(index, device)
         logits, _ = model.predictor(obs[:, :-1], model.one_hot(action))  # zero state: trial start
