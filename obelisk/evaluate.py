@@ -28,7 +28,9 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
     """Run ``n_envs`` copies of ``task`` (default: the test task, randomly flipped) once.
 
     Returns ``{"thinking", "n_envs", "trial_reward": [...], "door_open": [...]}``;
-    ``door_open`` is None when the map has no room of angels behind a diggable door.
+    ``door_open`` is None when the map has no room of angels behind a diggable door. Also
+    ``trial_reward_se`` (standard errors over the envs) and ``real_minus_first``: the mean and
+    standard error over envs of (last-trial reward - first-trial reward), the thinking gain.
     """
     task = task or test_task()
     real = GridWorldEnv([task], replicas=n_envs, seed=seed, device=device,
@@ -38,13 +40,22 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
                             thinking_cfg.get("blank", False), worldmodel)
     final = run_episode(agent, env, seed)
     has_door = bool(real.has_angel_door().all())
+    returns = final["trial_return"].double()
+    gain = returns[:, -1] - returns[:, 0]
     return {
         "thinking": thinking_cfg["mode"] + ("+blank" if thinking_cfg.get("blank") else ""),
         "n_envs": n_envs,
         "trial_reward": [round(v, 4) for v in final["trial_return"].mean(0).tolist()],
         "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()]
                       if has_door else None),
+        "trial_reward_se": [round(v, 4) for v in _standard_error(returns).tolist()],
+        "real_minus_first": [round(float(gain.mean()), 4), round(float(_standard_error(gain)), 4)],
     }
+
+
+def _standard_error(x: torch.Tensor) -> torch.Tensor:
+    """Standard error of the mean over the first (env) dimension."""
+    return x.std(0) / x.shape[0] ** 0.5 if x.shape[0] > 1 else torch.zeros_like(x[0])
 
 
 def load_models(cfg, agent=None, worldmodel=None, device="cpu", need_worldmodel: bool | None = None):
@@ -66,12 +77,14 @@ def load_models(cfg, agent=None, worldmodel=None, device="cpu", need_worldmodel:
 def results_table(results: list[dict]) -> str:
     """A markdown table: one row per imagination, trial rewards and P(door open) per trial."""
     n = len(results[0]["trial_reward"])
-    head = ["thinking"] + [f"reward t{k + 1}" for k in range(n)] + [f"door t{k + 1}" for k in range(n)]
+    head = (["thinking"] + [f"reward t{k + 1}" for k in range(n)] + [f"door t{k + 1}" for k in range(n)]
+            + [f"t{n} - t1 (± s.e.)"])
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in results:
         doors = r["door_open"] or [None] * n
         cells = [r["thinking"]] + [f"{v:.2f}" for v in r["trial_reward"]] + \
-            ["n/a" if v is None else f"{v:.3f}" for v in doors]
+            ["n/a" if v is None else f"{v:.3f}" for v in doors] + \
+            ["{:+.2f} ± {:.2f}".format(*r["real_minus_first"]) if "real_minus_first" in r else "n/a"]
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows) + "\n"
 

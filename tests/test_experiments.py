@@ -33,3 +33,13 @@ def test_table2_sweep_runs_one_evaluation_per_reward(smoke_cfg, tmp_path):
         overrides = (tmp_path / "sweep" / str(job) / ".hydra" / "overrides.yaml").read_text()
         rewards.append(overrides.split("zombie_killed_by_angel=")[1].split()[0])
     assert sorted(rewards) == ["-4.0", "0.0", "2.0"]
+
+
+def test_results_table_shows_the_thinking_gain_with_its_standard_error():
+    from obelisk.evaluate import results_table
+
+    row = {"thinking": "simulator", "trial_reward": [-3.0, -2.0, -1.0, 1.5],
+           "door_open": [0.1, 0.2, 0.3, 0.4], "real_minus_first": [4.5, 0.25]}
+    table = results_table([row])
+    assert table.splitlines()[-1] == ("| simulator | -3.00 | -2.00 | -1.00 | 1.50 | 0.100 | 0.200 | 0.300 "
+                                      "| 0.400 | +4.50 ± 0.25 |")

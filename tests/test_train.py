@@ -130,7 +130,10 @@ def test_main_job_end_to_end_on_the_smoke_preset(tmp_path):
                        f"eval.agent_checkpoint={tmp_path / 'agent.pt'}",
                        f"hydra.run.dir={tmp_path / 'eval'}").stdout
     result = json.loads(evaluated.strip().splitlines()[-1])
-    assert set(result) == {"thinking", "n_envs", "trial_reward", "door_open"}
+    assert {"thinking", "n_envs", "trial_reward", "door_open"} <= set(result)
+    gain, se = result["real_minus_first"]
+    assert se >= 0 and gain == pytest.approx(result["trial_reward"][-1] - result["trial_reward"][0],
+                                             abs=1e-3)
     assert len(result["trial_reward"]) == 4 and result["n_envs"] == 16
 
 
