@@ -47,7 +47,7 @@ def test_resume_replays_an_uninterrupted_run_exactly(smoke_cfg, tmp_path):
     assert [t.to_ascii() for t in straight.pool.tasks] == [t.to_ascii() for t in resumed.pool.tasks]
 
 
-def test_a_resumed_run_counts_its_rate_from_the_resumed_episode(smoke_cfg, tmp_path):
+def test_a_resumed_run_counts_from_the_resumed_episode(smoke_cfg, tmp_path):
     from tqdm import tqdm
 
     from obelisk.train.agent import train_agent
@@ -59,11 +59,15 @@ def test_a_resumed_run_counts_its_rate_from_the_resumed_episode(smoke_cfg, tmp_p
     first = AgentTrainer(smoke_cfg(), str(tmp_path / "agent_training.pt"))
     first.step()
     first.save()
+    logged = tmp_path / "csv" / "scalars" / "train" / "trial1_reward.csv"
+    logged.parent.mkdir(parents=True)
+    logged.write_text("1,-5.0\n2,-4.0\n")  # episode 2 was logged, then the run died before saving it
     cfg = smoke_cfg("resume=true", "train.episodes=3", "train.eval_every=100")
     with tqdm(total=3, file=io.StringIO()) as bar:
         trainer = train_agent(cfg, str(tmp_path), NoLogger(), progress=bar)
         # The ETA comes from (n - initial) / elapsed: resumed episodes must not count as new.
         assert (bar.initial, bar.n, trainer.episode) == (1, 3, 3)
+    assert logged.read_text() == "1,-5.0\n"  # the resumed run logs episode 2 again, once
 
 
 def test_non_finite_loss_stops_and_keeps_the_last_checkpoint(smoke_cfg, tmp_path):

@@ -19,6 +19,7 @@ from obelisk.evaluate import evaluate
 from obelisk.tasks import test_task
 from obelisk.thinking import make_thinking_env
 from obelisk.train.checkpoint import load_checkpoint, save_checkpoint
+from obelisk.train.logging import trim_scalar_logs
 from obelisk.train.rollout import play_episode
 
 ESTIMATORS = {"gae": ValueEstimators.GAE, "mc": ValueEstimators.TD1}
@@ -178,6 +179,7 @@ def train_agent(cfg, run_dir: str, logger, progress=None) -> AgentTrainer:
     trainer = AgentTrainer(cfg, os.path.join(run_dir, "agent_training.pt"))
     if cfg.resume and os.path.exists(trainer.checkpoint_path):
         trainer.load()
+        trim_scalar_logs(os.path.join(run_dir, "csv"), trainer.episode)  # logged again from here
         if progress is not None:  # start the bar at the resumed episode, so the rate and ETA
             progress.initial = progress.n = progress.last_print_n = trainer.episode  # count new ones
             progress.refresh()

@@ -13,6 +13,31 @@ from tqdm import tqdm
 BACKENDS = ("wandb", "csv", "tensorboard", "none")
 
 
+def trim_scalar_logs(csv_root: str, last_step: int) -> None:
+    r"""Drop the CSV scalar rows logged after ``last_step`` (a resumed run logs them again).
+
+    Call it before this process logs a scalar (TorchRL's CSV logger opens its files on first use).
+    Each file is rewritten atomically (write, then rename).
+
+    >>> import tempfile
+    >>> root = tempfile.mkdtemp(); os.makedirs(os.path.join(root, "scalars", "train"))
+    >>> path = os.path.join(root, "scalars", "train", "loss.csv")
+    >>> _ = open(path, "w").write("10,1.0\n20,2.0\n30,3.0\n")
+    >>> trim_scalar_logs(root, 20); open(path).read()
+    '10,1.0\n20,2.0\n'
+    """
+    for folder, _, names in os.walk(os.path.join(csv_root, "scalars")):
+        for name in (n for n in names if n.endswith(".csv")):
+            path = os.path.join(folder, name)
+            with open(path) as f:
+                rows = f.readlines()
+            kept = [row for row in rows if row.strip() and int(row.split(",", 1)[0]) <= last_step]
+            if len(kept) != len(rows):
+                with open(path + ".tmp", "w") as f:
+                    f.writelines(kept)
+                os.replace(path + ".tmp", path)
+
+
 def progress_bar(iterable=None, **kwargs) -> tqdm:
     """A tqdm bar with its rate and time left; redrawn every second in a terminal, every 30 s in a log."""
     kwargs.setdefault("mininterval", 1 if sys.stderr.isatty() else 30)

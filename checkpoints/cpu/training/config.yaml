@@ -21,6 +21,7 @@ agent:
     max_grad_norm: 1.0
     reward_scale: 1.0
     advantage_norm: false
+    gradient: recompute
   optim:
     _target_: torch.optim.Adam
     _partial_: true
