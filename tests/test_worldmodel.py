@@ -125,8 +125,9 @@ def test_autoencoder_training_reduces_the_bit_error_rate():
     before = evaluate_worldmodel(model, held_out)
     train_autoencoder(model, train, steps=300, lr=3e-3, batch_size=64)
     after = evaluate_worldmodel(model, held_out)
-    assert after["bit_error_rate"] < 0.5 * before["bit_error_rate"]
-    assert after["bit_error_rate"] < 0.02
+    # D starts as a copy of s_t (nets.COPY_GAIN_INIT) and learns the changes on top of it.
+    assert before["bit_error_rate"] == pytest.approx(before["baseline_copy_bit_error_rate"])
+    assert after["bit_error_rate"] < 0.85 * after["baseline_copy_bit_error_rate"]
     assert after["reward_mae"] < before["reward_mae"]
 
 

@@ -15,7 +15,11 @@ for copying s_t.
 1. E's 12 pre-sigmoid units are batch-normalised (no affine), so every bit starts, and
    stays, near its 0.5 threshold across transitions instead of drifting to a constant.
 2. E also sees s_t+1 - s_t (a function of its inputs): the few changed bits, up front.
-3. D adds a learnt per-bit gain times s_t (as +-1) to its logits: most bits persist.
+3. D adds a learnt per-bit gain times s_t (as +-1) to its logits: most bits persist. The
+   gain starts at ``COPY_GAIN_INIT`` (5: D starts as a copy of s_t, right on 99.3% of a bit's
+   probability), not 0. From 0, on a trained agent's episodes (``small`` sizes, 1,500 steps),
+   D never learnt to copy the bits that are rarely 1 (a rare task's walls): bit error 0.0205
+   against 0.0076 for copying s_t; from 5, 0.0068.
 
 Observations are the 816-value ``binary_obs`` of ``obelisk.env.cells``; actions are one-hot
 over 9. Bit order of a latent index: unit ``k`` of l has weight ``2**k`` (unit 0 is the least
@@ -41,6 +45,8 @@ import torch
 from torch import nn
 
 from obelisk.env import cells as C
+
+COPY_GAIN_INIT = 5.0  # D's per-bit gain on s_t at initialisation: it starts by copying (see top)
 
 
 def bits_to_index(bits: torch.Tensor) -> torch.Tensor:
@@ -112,7 +118,7 @@ class Decoder(nn.Module):
         self.head = nn.Linear(hidden, obs_size + 1)
         # Per-bit gain of s_t straight into the logits: most bits persist, so the blocks
         # need only model the change (and a small hidden size need not carry 816 bits).
-        self.copy_gain = nn.Parameter(torch.zeros(obs_size))
+        self.copy_gain = nn.Parameter(torch.full((obs_size,), COPY_GAIN_INIT))
 
     def forward(self, obs, action, latent):
         out = self.head(self.body(torch.cat([obs, action, latent], dim=-1)))
