@@ -16,9 +16,9 @@ for copying s_t.
    stays, near its 0.5 threshold across transitions instead of drifting to a constant.
 2. E also sees s_t+1 - s_t (a function of its inputs): the few changed bits, up front.
 3. D adds a learnt per-bit gain times s_t (as +-1) to its logits: most bits persist. The
-   gain starts at ``COPY_GAIN_INIT`` (5: D starts as a copy of s_t, right on 99.3% of a bit's
-   probability), not 0. From 0, on a trained agent's episodes (``small`` sizes, 1,500 steps),
-   D never learnt to copy the bits that are rarely 1 (a rare task's walls): bit error 0.0205
+   gain starts at ``COPY_GAIN_INIT`` = 5, not 0: sigmoid(5) = 0.993, so D starts as a copy
+   of s_t. From 0, on a trained agent's episodes (``small`` sizes, 1,500 steps), D never
+   learnt to copy the bits that are rarely 1 (a rare task's walls): bit error 0.0205
    against 0.0076 for copying s_t; from 5, 0.0068.
 
 Observations are the 816-value ``binary_obs`` of ``obelisk.env.cells``; actions are one-hot
