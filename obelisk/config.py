@@ -96,6 +96,7 @@ class CurriculumConfig:
     generate_every: int = MISSING
     replace_fraction: float = MISSING
     withheld: List[str] = MISSING
+    baseline: str = MISSING
 
 
 @dataclass
@@ -167,11 +168,12 @@ RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": 
 
 
 def _choices() -> dict:
+    from obelisk.curriculum import BASELINES
     from obelisk.train.logging import BACKENDS  # torchrl: imported only when a run starts
 
     return {"stage": STAGES, "thinking.mode": THINKING_MODES,
             "thinking.train_mode": TRAIN_THINKING_MODES, "agent.loss.advantage": ADVANTAGES,
-            "agent.loss.gradient": GRADIENTS,
+            "agent.loss.gradient": GRADIENTS, "curriculum.baseline": BASELINES,
             "logger.backend": BACKENDS, "logger.mode": WANDB_MODES}
 
 

@@ -25,6 +25,8 @@ from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
 from obelisk.tasks.library import starting_tasks
 from obelisk.tasks.task import Task
 
+BASELINES = ("first_trial", "blank")
+
 
 def tile(tasks: Sequence[Task], n: int) -> list[Task]:
     """``n`` tasks cycling through ``tasks`` (100 from 10: each 10 times)."""
@@ -44,18 +46,27 @@ class TaskPool:
         generate_every: episodes between generation events after pre-training.
         replace_fraction: share of the pool replaced at each event (paper: 0.1).
         withheld: element names no task may hold all of.
+        baseline: what a task's last-trial reward is compared with. ``first_trial`` (the
+            paper): the first thinking trial's reward, taken as "pre-thinking" performance.
+            ``blank``: the real trial's reward in an episode whose thinking trials show blank
+            observations, so the score is the value of what was imagined. The trainer runs
+            that extra episode; see ``docs/results.md`` for why (the agent acts differently
+            while thinking, so the first trial is no estimate of pre-thinking performance).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
     def __init__(self, n_tasks: int = 100, replicas: int = 50, pretrain_episodes: int = 1000,
                  generate_every: int = 10, replace_fraction: float = 0.1,
-                 withheld: Sequence[str] | None = DEFAULT_WITHHELD, seed: int = 0):
+                 withheld: Sequence[str] | None = DEFAULT_WITHHELD, baseline: str = "first_trial",
+                 seed: int = 0):
+        if baseline not in BASELINES:
+            raise ValueError(f"curriculum.baseline={baseline!r} is unknown; choose from {', '.join(BASELINES)}")
         if n_tasks < 1 or replicas < 1 or generate_every < 1 or not 0 <= replace_fraction <= 1:
             raise ValueError(f"bad curriculum settings: n_tasks={n_tasks}, replicas={replicas}, "
                              f"generate_every={generate_every}, replace_fraction={replace_fraction}")
         self.n_tasks, self.replicas = n_tasks, replicas
         self.pretrain_episodes, self.generate_every = pretrain_episodes, generate_every
-        self.replace_fraction = replace_fraction
+        self.replace_fraction, self.baseline = replace_fraction, baseline
         self.withheld = tuple(str(name) for name in (withheld or ()))  # hydra gives a ListConfig
         self.rng = torch.Generator().manual_seed(int(seed))
         self.tasks: list[Task] = []
@@ -94,7 +105,8 @@ class TaskPool:
         return named
 
     @staticmethod
-    def score(trial_rewards: torch.Tensor, replicas: int) -> torch.Tensor:
+    def score(trial_rewards: torch.Tensor, replicas: int,
+              reference: torch.Tensor | None = None) -> torch.Tensor:
         """Task scores ``[n_tasks]`` from true trial rewards ``[n_tasks * replicas, n_trials]``.
 
         The paper: "the difference between last-trial reward and first-trial reward,
@@ -104,23 +116,29 @@ class TaskPool:
         replicates; the score is ``(m - mean over tasks of m) / (1 + s)``. Centring has
         to be across tasks (centring over a task's own replicates would always give 0);
         dividing by ``1 + s`` favours tasks whose gain is reliable, and the 1 keeps
-        tasks with no spread from blowing up.
+        tasks with no spread from blowing up. ``reference`` (``[n_tasks * replicas]``, the
+        ``blank`` baseline) replaces ``first``: env ``i``'s gain is ``last[i] - reference[i]``.
 
         >>> rewards = torch.tensor([[0., 5., 2.], [1., 0., 1.],   # task 0: gains 2, 0
         ...                         [0., 0., 0.], [2., 0., 2.]])  # task 1: gains 0, 0
         >>> TaskPool.score(rewards, replicas=2)
         tensor([ 0.2500, -0.5000])
+        >>> TaskPool.score(rewards, replicas=2, reference=torch.tensor([2., 1., 0., 0.]))
+        tensor([-0.5000,  0.2500])
         """
         if trial_rewards.dim() != 2 or trial_rewards.shape[0] % replicas:
             raise ValueError(f"trial_rewards must be [n_tasks * {replicas}, n_trials], "
                              f"got {tuple(trial_rewards.shape)}")
-        gain = (trial_rewards[:, -1] - trial_rewards[:, 0]).float().view(-1, replicas)
+        first = trial_rewards[:, 0] if reference is None else reference.reshape(-1)
+        if first.shape != trial_rewards[:, 0].shape:
+            raise ValueError(f"reference must be [{trial_rewards.shape[0]}], got {tuple(reference.shape)}")
+        gain = (trial_rewards[:, -1] - first).float().view(-1, replicas)
         mean, spread = gain.mean(1), gain.std(1, correction=0)
         return (mean - mean.mean()) / (1 + spread)
 
-    def observe(self, trial_rewards: torch.Tensor) -> torch.Tensor:
+    def observe(self, trial_rewards: torch.Tensor, reference: torch.Tensor | None = None) -> torch.Tensor:
         """Score the current tasks from a training episode's trial rewards; kept in ``scores``."""
-        self.scores = self.score(trial_rewards, self.replicas)
+        self.scores = self.score(trial_rewards, self.replicas, reference)
         if self.scores.shape[0] != self.n_tasks:
             raise ValueError(f"got rewards for {self.scores.shape[0]} tasks, the pool has {self.n_tasks}")
         return self.scores

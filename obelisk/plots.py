@@ -49,9 +49,11 @@ def plot_training_curve(csv_root: str, path: str, pretrain_episodes: int | None 
     """Figure 4: test-task reward of trial 1 (thinking) and the last trial (real) over training."""
     fig, ax = plt.subplots(figsize=(6, 3.4))
     for key, label in (("eval/trial1_reward", "trial 1 (first thinking trial)"),
-                       ("eval/trial4_reward", "trial 4 (real)")):
+                       ("eval/trial4_reward", "trial 4 (real)"),
+                       ("eval/blank_real_reward", "trial 4 after blank thinking")):
         steps, values = read_scalar(csv_root, key)
-        ax.plot(steps, values, label=label)
+        if steps:  # runs before the blank evaluation existed have no such log
+            ax.plot(steps, values, label=label, linestyle=":" if "blank" in key else "-")
     if pretrain_episodes:
         ax.axvspan(0, pretrain_episodes, color="0.9", label="pre-training")
     ax.set_xlabel("episode")

@@ -79,6 +79,8 @@ BAD = [  # (overrides, what the one-line message must say)
     (["curriculum.replace_fraction=-0.1"], "curriculum.replace_fraction=-0.1 must be in [0, 1]"),
     (["+thinking.rewards.fruitt=1"], "thinking.rewards.fruitt is not a reward"),
     (["device=gpu"], "device='gpu' is unknown"),
+    (["curriculum.baseline=second_trial"], "curriculum.baseline='second_trial' is unknown; "
+                                           "choose one of first_trial, blank"),
 ]
 
 

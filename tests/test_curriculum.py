@@ -156,3 +156,19 @@ def test_the_configs_build_a_pool(name):
     cfg = OmegaConf.load(CONF / f"{name}.yaml")
     pool = instantiate(cfg, seed=1)
     assert len(pool.tasks) == cfg.n_tasks and pool.withheld == DEFAULT_WITHHELD
+
+
+def test_an_unknown_baseline_is_refused():
+    with pytest.raises(ValueError, match="curriculum.baseline='last' is unknown"):
+        TaskPool(n_tasks=2, replicas=1, baseline="last")
+
+
+def test_the_blank_baseline_scores_against_the_given_reference():
+    rewards = torch.tensor([[-9.0, 0.0, 3.0], [-9.0, 0.0, 1.0]])  # one task, two replicas
+    first = TaskPool.score(torch.cat([rewards, rewards]), replicas=2)
+    reference = torch.tensor([3.0, 1.0, 0.0, 0.0])  # task 0's real trial gains nothing on blank thinking
+    blank = TaskPool.score(torch.cat([rewards, rewards]), replicas=2, reference=reference)
+    assert first.tolist() == [0.0, 0.0]
+    assert blank.tolist() == [-1.0, 0.5]  # gains (0, 0) and (3, 1): (0 - 1) / 1, (2 - 1) / (1 + 1)
+    with pytest.raises(ValueError, match="reference must be"):
+        TaskPool.score(rewards, replicas=2, reference=torch.zeros(3))

@@ -169,3 +169,17 @@ def test_recomputing_the_lstm_trains_like_backpropagating_through_the_rollout(sm
     for key in before:
         assert not torch.equal(before[key], weights[1][key]), key
         assert torch.allclose(weights[0][key], weights[1][key], rtol=1e-4, atol=1e-5), key
+
+
+def test_the_blank_baseline_scores_the_pool_by_what_thinking_is_worth(smoke_cfg, tmp_path):
+    trainer = AgentTrainer(smoke_cfg("curriculum.baseline=blank"), str(tmp_path / "b.pt"))
+    for _ in range(smoke_cfg().curriculum.pretrain_episodes):  # pre-training: no scores yet
+        trainer.step()
+    assert torch.isnan(trainer.pool.scores).all()
+    expected = trainer._score_tasks(trainer.pool.tasks, stream=3)  # before the event, same weights
+    trainer.step()  # a generation event, then an episode
+    event = trainer.pool.history[-1]
+    assert event["removed_scores"] == sorted(expected.tolist())[:len(event["slots"])]
+    metrics = trainer.evaluate()
+    assert metrics["eval/thinking_value"] == pytest.approx(
+        metrics["eval/trial4_reward"] - metrics["eval/blank_real_reward"])

@@ -10,3 +10,8 @@ pretrain_episodes: 1000 # episodes on the 10 starting tasks (tiled) before any g
 generate_every: 10
 replace_fraction: 0.1   # lowest-scoring share of the pool replaced by the best candidates
 withheld: [zombie, angel, killer]  # never all together in a training task (the test task holds them)
+# The task score is last-trial reward minus this baseline. first_trial (the paper): the first
+# thinking trial. blank: the real trial after blank thinking trials (one extra episode per
+# generation event for the candidates and one for the pool), so the score measures what the
+# imagined trials are worth; docs/results.md shows why first_trial misleads at our scale.
+baseline: first_trial

@@ -6,3 +6,4 @@ pretrain_episodes: 1
 generate_every: 1
 replace_fraction: 0.2
 withheld: [zombie, angel, killer]
+baseline: first_trial

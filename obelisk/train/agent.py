@@ -68,16 +68,17 @@ class AgentTrainer:
     def _episode_seed(self, episode: int, stream: int = 0) -> int:
         return (int(self.cfg.seed) * 1_000_003 + episode) * 4 + stream
 
-    def _thinking_env(self, tasks, seed: int):
+    def _thinking_env(self, tasks, seed: int, blank: bool = False):
         th = self.cfg.thinking
         real = GridWorldEnv(tasks, self.pool.replicas, seed=seed, device=self.device,
                             withheld=self.pool.withheld, max_steps=th.trial_steps, **self.env_cfg)
-        env = make_thinking_env(real, th.train_mode, seed, th.n_thinking_trials, th.trial_steps)
+        env = make_thinking_env(real, th.train_mode, seed, th.n_thinking_trials, th.trial_steps,
+                                blank=blank)
         return self.agent.wrap_env(env)
 
-    def _play(self, tasks, seed: int, reuse: bool, grad: bool = False):
+    def _play(self, tasks, seed: int, reuse: bool, grad: bool = False, blank: bool = False):
         if not reuse or self._env_tasks != tasks:
-            env = self._thinking_env(tasks, seed)
+            env = self._thinking_env(tasks, seed, blank)
             if reuse:
                 self._env, self._env_tasks = env, list(tasks)
         env = self._env if reuse else env
@@ -91,7 +92,8 @@ class AgentTrainer:
         rollout = self._play(self.pool.tasks, self._episode_seed(self.episode), reuse=True,
                              grad=keep_graph)
         trial_return = rollout["next", "trial_return"][:, -1]
-        self.pool.observe(trial_return.cpu())
+        if self.pool.baseline == "first_trial":  # the blank baseline scores at generation events
+            self.pool.observe(trial_return.cpu())
         rollout["next", "reward"] = rollout["next", "reward"] * self.cfg.agent.loss.reward_scale
         if keep_graph:
             self.agent.next_embed(rollout)  # the rollout's own embeddings, graph included
@@ -114,20 +116,36 @@ class AgentTrainer:
                        **{"train/grad_norm": float(grad_norm)})
         return metrics
 
+    def _score_tasks(self, tasks, stream: int) -> torch.Tensor:
+        """Scores of ``tasks`` from one episode without gradient (two with the blank baseline)."""
+        seed = self._episode_seed(self.episode, stream)
+        returns = self._play(tasks, seed, reuse=False)["next", "trial_return"][:, -1].cpu()
+        reference = None
+        if self.pool.baseline == "blank":  # same seed: the same real-env random stream
+            blank = self._play(tasks, seed, reuse=False, blank=True)
+            reference = blank["next", "trial_return"][:, -1, -1].cpu()
+        return self.pool.score(returns, self.pool.replicas, reference)
+
     def generation_event(self) -> dict:
         candidates = self.pool.generate()
-        rollout = self._play(candidates, self._episode_seed(self.episode, stream=1), reuse=False)
-        scores = self.pool.score(rollout["next", "trial_return"][:, -1].cpu(), self.pool.replicas)
-        slots = self.pool.replace(None, candidates, scores, episode=self.episode)
+        scores = self._score_tasks(candidates, stream=1)
+        current = self._score_tasks(self.pool.tasks, stream=3) if self.pool.baseline == "blank" else None
+        slots = self.pool.replace(current, candidates, scores, episode=self.episode)
         return {"curriculum/replaced": len(slots), "curriculum/best_candidate": float(scores.max()),
                 "curriculum/pool_mean_score": float(torch.nan_to_num(self.pool.scores).mean())}
 
     def evaluate(self) -> dict:
         th = dict(self.cfg.thinking, mode=self.cfg.thinking.train_mode, rewards={}, blank=False)
-        result = evaluate(self.agent, self.env_cfg, th, self.cfg.train.eval_envs,
-                          seed=self._episode_seed(self.episode, stream=2), device=self.device)
+        seed = self._episode_seed(self.episode, stream=2)
+        result = evaluate(self.agent, self.env_cfg, th, self.cfg.train.eval_envs, seed=seed,
+                          device=self.device)
         metrics = {f"eval/trial{k + 1}_reward": v for k, v in enumerate(result["trial_reward"])}
         metrics.update({f"eval/trial{k + 1}_door_open": v for k, v in enumerate(result["door_open"])})
+        if th["n_thinking_trials"] and th["mode"] != "none":  # what the imagined trials are worth
+            blank = evaluate(self.agent, self.env_cfg, dict(th, blank=True), self.cfg.train.eval_envs,
+                             seed=seed, device=self.device)
+            metrics["eval/blank_real_reward"] = blank["trial_reward"][-1]
+            metrics["eval/thinking_value"] = result["trial_reward"][-1] - blank["trial_reward"][-1]
         self.last_eval = metrics
         return metrics
 
