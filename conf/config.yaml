@@ -29,6 +29,7 @@ eval:
   n_envs: 5000
   modes: null            # imaginations to compare side by side, e.g. [worldmodel, simulator, encoded]; null: thinking.mode
   task_file: null        # an ASCII map to evaluate instead of the test task
+  pool_file: null        # or a training run's curriculum.json: evaluate on its pool's tasks
   agent_checkpoint: ${oc.env:OBELISK_AGENT_CKPT,checkpoints/cpu/agent.pt}
   worldmodel_checkpoint: ${oc.env:OBELISK_WM_CKPT,checkpoints/cpu/worldmodel.pt}
 

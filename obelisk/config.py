@@ -131,6 +131,7 @@ class EvalConfig:
     n_envs: int = MISSING
     modes: Optional[List[str]] = None  # imaginations to compare; None: [thinking.mode]
     task_file: Optional[str] = None
+    pool_file: Optional[str] = None  # a training run's curriculum.json: evaluate on its tasks
     agent_checkpoint: str = MISSING
     worldmodel_checkpoint: str = MISSING
 
@@ -224,6 +225,12 @@ def validate(cfg: DictConfig) -> None:
         from obelisk.tasks.task import load_task_file
 
         load_task_file(cfg.eval.task_file)  # a bad map fails now, not after training
+    if cfg.eval.pool_file is not None:
+        from obelisk.tasks.task import load_pool_file
+
+        if cfg.eval.task_file is not None:
+            raise ValueError("eval.task_file and eval.pool_file are both set; choose one")
+        load_pool_file(cfg.eval.pool_file)
 
 
 # -- the command line: expected errors in one line -----------------------------------

@@ -9,7 +9,7 @@ import torch
 
 from obelisk.env import GridWorldEnv
 from obelisk.tasks import Task, test_task
-from obelisk.tasks.task import load_task_file
+from obelisk.tasks.task import load_pool_file, load_task_file
 from obelisk.thinking import make_thinking_env
 from obelisk.train.rollout import SUMMARY_KEYS, play_episode
 
@@ -24,17 +24,19 @@ def run_episode(agent, env, seed: int):
 
 
 def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
-             task: Task | None = None, worldmodel=None, device="cpu") -> dict:
+             task: Task | list[Task] | None = None, worldmodel=None, device="cpu") -> dict:
     """Run ``n_envs`` copies of ``task`` (default: the test task, randomly flipped) once.
+
+    ``task`` may be a list (a training pool): ``n_envs // len(task)`` copies of each.
 
     Returns ``{"thinking", "n_envs", "trial_reward": [...], "door_open": [...]}``;
     ``door_open`` is None when the map has no room of angels behind a diggable door. Also
     ``trial_reward_se`` (standard errors over the envs) and ``real_minus_first``: the mean and
     standard error over envs of (last-trial reward - first-trial reward), the thinking gain.
     """
-    task = task or test_task()
-    real = GridWorldEnv([task], replicas=n_envs, seed=seed, device=device,
-                        random_flip=task.name == "test", **env_cfg)
+    tasks = task if isinstance(task, list) else [task or test_task()]
+    real = GridWorldEnv(tasks, replicas=max(1, n_envs // len(tasks)), seed=seed, device=device,
+                        random_flip=[t.name for t in tasks] == ["test"], **env_cfg)
     env = make_thinking_env(real, thinking_cfg["mode"], seed, thinking_cfg["n_thinking_trials"],
                             thinking_cfg["trial_steps"], thinking_cfg.get("rewards") or None,
                             thinking_cfg.get("blank", False), worldmodel)
@@ -44,7 +46,7 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
     gain = returns[:, -1] - returns[:, 0]
     return {
         "thinking": thinking_cfg["mode"] + ("+blank" if thinking_cfg.get("blank") else ""),
-        "n_envs": n_envs,
+        "n_envs": real.batch_size[0],
         "trial_reward": [round(v, 4) for v in final["trial_return"].mean(0).tolist()],
         "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()]
                       if has_door else None),
@@ -89,6 +91,20 @@ def results_table(results: list[dict]) -> str:
     return "\n".join(rows) + "\n"
 
 
+def eval_tasks(cfg) -> Task | list[Task] | None:
+    """What ``stage=evaluate`` plays: ``eval.pool_file``'s tasks, ``eval.task_file``'s map, or None
+    (the test task)."""
+    if cfg.eval.get("pool_file"):
+        return load_pool_file(cfg.eval.pool_file)
+    return load_task_file(cfg.eval.task_file) if cfg.eval.task_file else None
+
+
+def _title(cfg) -> str:
+    if cfg.eval.get("pool_file"):
+        return f"training pool ({cfg.eval.pool_file})"
+    return cfg.eval.task_file or "test task"
+
+
 def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu") -> dict:
     """Evaluate each imagination in ``modes``; writes ``results.json``, ``results.md`` and ``trials.png``.
 
@@ -103,7 +119,7 @@ def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu") -> dic
 
     needs = any(m in ("worldmodel", "encoded") for m in modes)
     agent, worldmodel = load_models(cfg, agent, worldmodel, device, need_worldmodel=needs)
-    task = load_task_file(cfg.eval.task_file) if cfg.eval.task_file else None
+    task = eval_tasks(cfg)
     env_cfg = {"rewards": dict(cfg.env.rewards), "dynamics": dict(cfg.env.dynamics)}
     results = []
     for mode in modes:
@@ -120,5 +136,5 @@ def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu") -> dic
     with open(os.path.join(cfg.run_dir, "results.md"), "w") as f:
         f.write(results_table(results))
     plot_trials(results, os.path.join(cfg.run_dir, "trials.png"),
-                title=task.name if task else "test task")
+                title=_title(cfg))
     return out

@@ -25,7 +25,10 @@ def plot_trials(results: list[dict], path: str, title: str = "Test task") -> str
         ax.set_xlabel("trial")
         ax.set_ylabel(label)
     ax_door.set_ylim(0, 1)
-    ax_door.legend(fontsize=8)
+    if any(r.get("door_open") is not None for r in results):
+        ax_door.legend(fontsize=8)
+    else:  # maps without an angel door (a training pool, most task files)
+        ax_door.text(0.5, 0.5, "no angel door on this map", ha="center", transform=ax_door.transAxes)
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=100)

@@ -1,6 +1,7 @@
 """Bad inputs fail at start in one line naming the input, and leave no half-written file;
 the sweep launchers compose, and a real multirun gives one run directory per job."""
 
+import json
 import os
 
 import pytest
@@ -103,6 +104,20 @@ def test_a_map_file_with_a_bad_symbol_names_file_row_and_column(tmp_path):
     good = tmp_path / "good.txt"
     good.write_text(tasks.TEST_TASK_ASCII)
     assert load_task_file(str(good)).rows == tasks.test_task().rows
+
+
+def test_a_bad_pool_file_fails_in_one_line_naming_it(tmp_path):
+    missing = tmp_path / "missing.json"
+    assert error_of(f"eval.pool_file={missing}").startswith(f"pool file '{missing}': cannot be read")
+    wrong = tmp_path / "config.json"
+    wrong.write_text('{"episode": 3}')
+    assert error_of(f"eval.pool_file={wrong}") == f"pool file '{wrong}': not a curriculum.json (no 'tasks' map)"
+    good = tmp_path / "curriculum.json"
+    good.write_text('{"tasks": {"test": %s}}' % json.dumps(tasks.TEST_TASK_ASCII))
+    a_map = tmp_path / "map.txt"
+    a_map.write_text(tasks.TEST_TASK_ASCII)
+    assert error_of(f"eval.pool_file={good}", f"eval.task_file={a_map}") == (
+        "eval.task_file and eval.pool_file are both set; choose one")
 
 
 def test_a_withheld_task_is_refused_in_training():

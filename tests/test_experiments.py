@@ -43,3 +43,23 @@ def test_results_table_shows_the_thinking_gain_with_its_standard_error():
     table = results_table([row])
     assert table.splitlines()[-1] == ("| simulator | -3.00 | -2.00 | -1.00 | 1.50 | 0.100 | 0.200 | 0.300 "
                                       "| 0.400 | +4.50 ± 0.25 |")
+
+
+def test_evaluating_on_a_training_pool_plays_every_pool_task(smoke_cfg, tmp_path):
+    from obelisk.evaluate import evaluate_stage
+
+    trainer = AgentTrainer(smoke_cfg(), str(tmp_path / "training.pt"))
+    trainer.step()
+    trainer.save()  # writes curriculum.json beside the checkpoint
+    save_agent(str(tmp_path / "agent.pt"), trainer.agent, {"test": True})
+    pool_file = tmp_path / "curriculum.json"
+    cfg = smoke_cfg(f"eval.pool_file={pool_file}", f"eval.agent_checkpoint={tmp_path / 'agent.pt'}",
+                    "eval.n_envs=20")
+    validate(cfg)
+    out = evaluate_stage(cfg, ["simulator", "blank"])
+    n_tasks = len(json.loads(pool_file.read_text())["tasks"])
+    for result in out["results"]:
+        assert result["n_envs"] == n_tasks * (20 // n_tasks)
+        assert result["door_open"] is None and len(result["trial_reward"]) == 4
+    assert [r["thinking"] for r in out["results"]] == ["simulator", "simulator+blank"]
+    assert len((tmp_path / "results.md").read_text().splitlines()) == 4

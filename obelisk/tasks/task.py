@@ -122,3 +122,20 @@ def load_task_file(path: str) -> Task:
     except OSError as err:
         raise ValueError(f"map {str(path)!r}: cannot be read ({err.strerror})") from None
     return Task.from_ascii(text, name=str(path))
+
+
+def load_pool_file(path: str) -> list[Task]:
+    """The tasks of a training pool from the ``curriculum.json`` a training run writes beside its
+    checkpoint; ValueError names the file and what is wrong."""
+    import json
+
+    try:
+        with open(path) as f:
+            tasks = json.load(f)["tasks"]
+    except OSError as err:
+        raise ValueError(f"pool file {str(path)!r}: cannot be read ({err.strerror})") from None
+    except (json.JSONDecodeError, KeyError, TypeError):
+        raise ValueError(f"pool file {str(path)!r}: not a curriculum.json (no 'tasks' map)") from None
+    if not isinstance(tasks, dict) or not tasks:
+        raise ValueError(f"pool file {str(path)!r}: 'tasks' must map names to ASCII maps")
+    return [Task.from_ascii(text, name=name) for name, text in tasks.items()]
