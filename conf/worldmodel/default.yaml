@@ -15,7 +15,7 @@ predictor:                  # P, trained next on E's latents (train_predictor)
   batch_size: 64            # whole trials
   grad_clip: 1.0
 data:                       # episodes of the trained agent (thinking in the simulator)
-  n_tasks: 100              # random training tasks per collection batch
+  n_tasks: 1000             # fresh random training tasks per collection batch (batch / n_tasks replicas each)
   batch: 5000               # envs per collection batch (n_tasks x replicas)
   autoencoder_episodes: 10000
   predictor_episodes: 10000 # fresh episodes, collected after E and D are trained

@@ -14,7 +14,7 @@ predictor:
   steps: 4000
   batch_size: 32
 data:
-  n_tasks: 20
+  n_tasks: 250     # fresh ones per batch of 500: 1000 distinct tasks for E/D and 1000 more for P
   batch: 500
   autoencoder_episodes: 2000
   predictor_episodes: 2000

@@ -15,16 +15,32 @@ from obelisk.tasks import test_task
 from obelisk.tasks.generate import random_tasks
 from obelisk.thinking import make_thinking_env
 from obelisk.train.logging import progress_bar
-from obelisk.worldmodel import (WorldModel, collect_transitions, evaluate_worldmodel,
+from obelisk.worldmodel import (TrialData, WorldModel, collect_transitions, evaluate_worldmodel,
                                 save_worldmodel, train_autoencoder, train_predictor)
 
 
 def _episodes(agent, cfg, n_episodes: int, seed: int, test: bool = False):
-    """``n_episodes`` episodes of the agent thinking in the simulator, as whole-trial data."""
+    """``n_episodes`` episodes of the agent thinking in the simulator, as whole-trial data.
+
+    Each env batch (``data.batch`` episodes) plays ``data.n_tasks`` fresh random tasks, so the
+    data covers ``n_tasks * n_episodes / batch`` distinct tasks (before, every batch replayed
+    the same ``n_tasks``: P learnt those 20 maps by heart). ``test``: the test task only.
+    """
+    data = cfg.worldmodel.data
+    tasks_rng = torch.Generator().manual_seed(seed)
+    parts = []
+    for k, start in enumerate(range(0, n_episodes, data.batch)):
+        part = _episode_batch(agent, cfg, min(data.batch, n_episodes - start), seed + 7919 * k,
+                              tasks_rng, test)
+        part.episode += start
+        parts.append(part)
+    return TrialData.cat(parts)
+
+
+def _episode_batch(agent, cfg, n_episodes: int, seed: int, tasks_rng, test: bool):
     th, data = cfg.thinking, cfg.worldmodel.data
     withheld = tuple(cfg.curriculum.withheld)
-    tasks = [test_task()] if test else random_tasks(data.n_tasks, torch.Generator().manual_seed(seed),
-                                                    withheld=withheld)
+    tasks = [test_task()] if test else random_tasks(data.n_tasks, tasks_rng, withheld=withheld)
     replicas = max(1, data.batch // len(tasks))
     real = GridWorldEnv(tasks, replicas, seed=seed, random_flip=test, max_steps=th.trial_steps,
                         withheld=None if test else withheld,
