@@ -19,7 +19,7 @@ import time
 import torch
 from hydra import compose, initialize_config_dir
 
-import obelisk.config  # noqa: F401  (registers the config schema)
+import obelisk.schema  # noqa: F401  (registers the config schema)
 from obelisk.train.agent import AgentTrainer
 from obelisk.train.rollout import play_episode
 

@@ -1,7 +1,7 @@
 # Obelisk: `python run.py` runs the whole pipeline (stage=all) on the cpu preset.
 # One group per component; presets (conf/preset) set sizes for a machine.
 defaults:
-  - obelisk_schema       # types and keys (obelisk/config.py): a typo fails at start
+  - obelisk_schema       # types and keys (obelisk/schema.py): a typo fails at start
   - _self_
   - env: gridworld
   - agent: lstm

@@ -1,27 +1,23 @@
-"""Config schemas and checks: a typo or a bad value fails at start, in one line naming the key.
+"""Config checks: a typo or a bad value fails at start, in one line naming the key.
 
-``conf/config.yaml`` puts ``obelisk_schema`` (``ObeliskConfig`` below) first in its
-defaults list, so Hydra merges every yaml and every override into these dataclasses:
-a wrong type or an unknown key fails at composition. The values live in the yaml
-files (``MISSING`` here means "the yaml gives it"); this file gives only types.
-``validate`` adds the checks types cannot express (ranges, choices), and ``cli``
-turns the expected errors into ``error: <message>`` and exit status 2.
-
-The ``worldmodel`` group is typed ``Any`` (not validated yet).
+Types and keys are checked as Hydra composes, against the schema of ``obelisk/schema.py``
+(imported here, which registers it). ``validate`` adds the checks types cannot express
+(ranges, choices, files), and ``cli`` turns the expected errors into ``error: <message>``
+and exit status 2.
 """
 
 import functools
 import os
 import re
 import sys
-from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, List, Optional
+from typing import Any, Callable
 
-from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from hydra.errors import HydraException
-from omegaconf import MISSING, DictConfig, OmegaConf
+from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
+
+import obelisk.schema  # noqa: F401  registers obelisk_schema, which conf/config.yaml names
 
 STAGES = ("train_agent", "train_worldmodel", "evaluate", "watch", "all")
 THINKING_MODES = ("simulator", "worldmodel", "encoded", "none")
@@ -32,139 +28,23 @@ GRADIENTS = ("rollout", "recompute")  # how the loss gets the LSTM's graph (conf
 WANDB_MODES = ("offline", "online")
 
 
-@dataclass
-class RewardsConfig:
-    zombie_killed: float = MISSING
-    zombie_killed_by_angel: float = MISSING
-    cow_killed: float = MISSING
-    fruit: float = MISSING
-    zombie_touch: float = MISSING
-
-
-@dataclass
-class DynamicsConfig:
-    zombie_chase_p: float = MISSING
-    regrow_steps: int = MISSING
-
-
-@dataclass
-class EnvConfig:
-    rewards: RewardsConfig = field(default_factory=RewardsConfig)
-    dynamics: DynamicsConfig = field(default_factory=DynamicsConfig)
-
-
-@dataclass
-class NetConfig:
-    _target_: str = MISSING
-    hidden_size: int = MISSING
-
-
-@dataclass
-class LossConfig:
-    entropy_coeff: float = MISSING
-    critic_coeff: float = MISSING
-    advantage: str = MISSING
-    gamma: float = MISSING
-    lmbda: float = MISSING
-    max_grad_norm: float = MISSING
-    reward_scale: float = MISSING
-    advantage_norm: bool = MISSING
-    gradient: str = MISSING
-
-
-@dataclass
-class OptimConfig:
-    # A new optimiser argument (weight_decay, betas...) needs a field here first.
-    _target_: str = MISSING
-    _partial_: bool = True
-    lr: float = MISSING
-
-
-@dataclass
-class AgentConfig:
-    net: NetConfig = field(default_factory=NetConfig)
-    loss: LossConfig = field(default_factory=LossConfig)
-    optim: OptimConfig = field(default_factory=OptimConfig)
-
-
-@dataclass
-class CurriculumConfig:
-    _target_: str = MISSING
-    n_tasks: int = MISSING
-    replicas: int = MISSING
-    pretrain_episodes: int = MISSING
-    generate_every: int = MISSING
-    replace_fraction: float = MISSING
-    withheld: List[str] = MISSING
-    baseline: str = MISSING
-
-
-@dataclass
-class ThinkingConfig:
-    mode: str = MISSING
-    train_mode: str = MISSING
-    n_thinking_trials: int = MISSING
-    trial_steps: int = MISSING
-    rewards: Dict[str, Optional[float]] = field(default_factory=dict)  # None: as in env
-    blank: bool = False
-
-
-@dataclass
-class LoggerConfig:
-    backend: str = MISSING
-    csv: bool = MISSING
-    mode: str = "offline"     # wandb only
-    project: str = "obelisk"  # wandb only
-
-
-@dataclass
-class TrainConfig:
-    episodes: int = MISSING
-    eval_every: int = MISSING
-    eval_envs: int = MISSING
-    checkpoint_every: int = MISSING
-    log_every: int = MISSING
-
-
-@dataclass
-class EvalConfig:
-    n_envs: int = MISSING
-    modes: Optional[List[str]] = None  # imaginations to compare; None: [thinking.mode]
-    task_file: Optional[str] = None
-    pool_file: Optional[str] = None  # a training run's curriculum.json: evaluate on its tasks
-    agent_checkpoint: str = MISSING
-    worldmodel_checkpoint: str = MISSING
-
-
-@dataclass
-class ObeliskConfig:
-    env: EnvConfig = field(default_factory=EnvConfig)
-    agent: AgentConfig = field(default_factory=AgentConfig)
-    worldmodel: Any = MISSING  # conf/worldmodel: not validated yet
-    curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)
-    thinking: ThinkingConfig = field(default_factory=ThinkingConfig)
-    logger: LoggerConfig = field(default_factory=LoggerConfig)
-    stage: str = MISSING
-    seed: int = MISSING
-    device: str = MISSING
-    resume: bool = MISSING
-    run_dir: str = MISSING
-    train: TrainConfig = field(default_factory=TrainConfig)
-    eval: EvalConfig = field(default_factory=EvalConfig)
-
-
-ConfigStore.instance().store(name="obelisk_schema", node=ObeliskConfig)
-
-
 # -- value checks that types cannot express --------------------------------------
 AT_LEAST_ONE = ("curriculum.n_tasks", "curriculum.replicas", "curriculum.generate_every",
                 "train.episodes", "train.eval_every", "train.eval_envs", "train.checkpoint_every",
-                "train.log_every", "eval.n_envs", "agent.net.hidden_size", "thinking.trial_steps")
+                "train.log_every", "eval.n_envs", "agent.net.hidden_size", "thinking.trial_steps",
+                *(f"worldmodel.{k}" for k in (
+                    "sizes.hidden_autoencoder", "sizes.hidden_predictor", "sizes.latent_bits",
+                    "autoencoder.steps", "autoencoder.batch_size", "predictor.steps",
+                    "predictor.batch_size", "data.n_tasks", "data.batch", "data.autoencoder_episodes",
+                    "data.predictor_episodes", "data.eval_episodes")))
 AT_LEAST_ZERO = ("curriculum.pretrain_episodes", "thinking.n_thinking_trials",
-                 "agent.loss.entropy_coeff", "agent.loss.critic_coeff")
-ABOVE_ZERO = ("agent.optim.lr", "agent.loss.max_grad_norm")
+                 "agent.loss.entropy_coeff", "agent.loss.critic_coeff",
+                 "worldmodel.autoencoder.reward_weight")
+ABOVE_ZERO = ("agent.optim.lr", "agent.loss.max_grad_norm", "worldmodel.autoencoder.lr",
+              "worldmodel.predictor.lr", "worldmodel.predictor.grad_clip")
 RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": (0, 1),
           "agent.loss.gamma": (0, 1), "agent.loss.lmbda": (0, 1),
+          "worldmodel.sizes.latent_bits": (1, 16),  # P's softmax has 2**latent_bits logits
           "env.dynamics.regrow_steps": (0, 255)}  # the regrowth timers are uint8
 
 

@@ -5,7 +5,7 @@ import sys
 import pytest
 from hydra import compose, initialize_config_dir
 
-import obelisk.config  # noqa: F401  registers obelisk_schema, which conf/config.yaml names
+import obelisk.schema  # noqa: F401  registers obelisk_schema, which conf/config.yaml names
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONF = os.path.join(ROOT, "conf")

@@ -80,6 +80,11 @@ BAD = [  # (overrides, what the one-line message must say)
     (["curriculum.replace_fraction=-0.1"], "curriculum.replace_fraction=-0.1 must be in [0, 1]"),
     (["+thinking.rewards.fruitt=1"], "thinking.rewards.fruitt is not a reward"),
     (["device=gpu"], "device='gpu' is unknown"),
+    (["worldmodel.sizes.hiden_predictor=3"], "Key 'hiden_predictor' not in 'WorldModelSizes'"),
+    (["worldmodel.predictor.steps=0"], "worldmodel.predictor.steps=0 must be >= 1"),
+    (["worldmodel.autoencoder.lr=fast"], "worldmodel.autoencoder.lr=fast: Value 'fast' of type 'str' "
+                                         "could not be converted to Float"),
+    (["worldmodel.sizes.latent_bits=24"], "worldmodel.sizes.latent_bits=24 must be in [1, 16]"),
     (["curriculum.baseline=second_trial"], "curriculum.baseline='second_trial' is unknown; "
                                            "choose one of first_trial, blank"),
 ]

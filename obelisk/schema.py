@@ -1,0 +1,178 @@
+"""The config schema: dataclasses that type every key of ``conf/`` (no values: the yaml gives them).
+
+``conf/config.yaml`` puts ``obelisk_schema`` (``ObeliskConfig``, registered in Hydra's
+ConfigStore when this module is imported) first in its defaults list, so Hydra merges every
+yaml and every override into these dataclasses: a wrong type or an unknown key fails at
+composition. ``MISSING`` means "the yaml gives it". A new config key needs a field here.
+"""
+
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING
+
+
+@dataclass
+class RewardsConfig:
+    zombie_killed: float = MISSING
+    zombie_killed_by_angel: float = MISSING
+    cow_killed: float = MISSING
+    fruit: float = MISSING
+    zombie_touch: float = MISSING
+
+
+@dataclass
+class DynamicsConfig:
+    zombie_chase_p: float = MISSING
+    regrow_steps: int = MISSING
+
+
+@dataclass
+class EnvConfig:
+    rewards: RewardsConfig = field(default_factory=RewardsConfig)
+    dynamics: DynamicsConfig = field(default_factory=DynamicsConfig)
+
+
+@dataclass
+class NetConfig:
+    _target_: str = MISSING
+    hidden_size: int = MISSING
+
+
+@dataclass
+class LossConfig:
+    entropy_coeff: float = MISSING
+    critic_coeff: float = MISSING
+    advantage: str = MISSING
+    gamma: float = MISSING
+    lmbda: float = MISSING
+    max_grad_norm: float = MISSING
+    reward_scale: float = MISSING
+    advantage_norm: bool = MISSING
+    gradient: str = MISSING
+
+
+@dataclass
+class OptimConfig:
+    # A new optimiser argument (weight_decay, betas...) needs a field here first.
+    _target_: str = MISSING
+    _partial_: bool = True
+    lr: float = MISSING
+
+
+@dataclass
+class AgentConfig:
+    net: NetConfig = field(default_factory=NetConfig)
+    loss: LossConfig = field(default_factory=LossConfig)
+    optim: OptimConfig = field(default_factory=OptimConfig)
+
+
+@dataclass
+class CurriculumConfig:
+    _target_: str = MISSING
+    n_tasks: int = MISSING
+    replicas: int = MISSING
+    pretrain_episodes: int = MISSING
+    generate_every: int = MISSING
+    replace_fraction: float = MISSING
+    withheld: List[str] = MISSING
+    baseline: str = MISSING
+
+
+@dataclass
+class ThinkingConfig:
+    mode: str = MISSING
+    train_mode: str = MISSING
+    n_thinking_trials: int = MISSING
+    trial_steps: int = MISSING
+    rewards: Dict[str, Optional[float]] = field(default_factory=dict)  # None: as in env
+    blank: bool = False
+
+
+@dataclass
+class LoggerConfig:
+    backend: str = MISSING
+    csv: bool = MISSING
+    mode: str = "offline"     # wandb only
+    project: str = "obelisk"  # wandb only
+
+
+@dataclass
+class TrainConfig:
+    episodes: int = MISSING
+    eval_every: int = MISSING
+    eval_envs: int = MISSING
+    checkpoint_every: int = MISSING
+    log_every: int = MISSING
+
+
+@dataclass
+class EvalConfig:
+    n_envs: int = MISSING
+    modes: Optional[List[str]] = None  # imaginations to compare; None: [thinking.mode]
+    task_file: Optional[str] = None
+    pool_file: Optional[str] = None  # a training run's curriculum.json: evaluate on its tasks
+    agent_checkpoint: str = MISSING
+    worldmodel_checkpoint: str = MISSING
+
+
+@dataclass
+class WorldModelSizes:
+    hidden_autoencoder: int = MISSING
+    hidden_predictor: int = MISSING
+    latent_bits: int = MISSING
+
+
+@dataclass
+class AutoencoderConfig:
+    steps: int = MISSING
+    lr: float = MISSING
+    batch_size: int = MISSING
+    reward_weight: float = MISSING
+
+
+@dataclass
+class PredictorConfig:
+    steps: int = MISSING
+    lr: float = MISSING
+    batch_size: int = MISSING
+    grad_clip: float = MISSING
+
+
+@dataclass
+class WorldModelDataConfig:
+    n_tasks: int = MISSING
+    batch: int = MISSING
+    autoencoder_episodes: int = MISSING
+    predictor_episodes: int = MISSING
+    eval_episodes: int = MISSING
+
+
+@dataclass
+class WorldModelConfig:
+    sizes: WorldModelSizes = field(default_factory=WorldModelSizes)
+    autoencoder: AutoencoderConfig = field(default_factory=AutoencoderConfig)
+    predictor: PredictorConfig = field(default_factory=PredictorConfig)
+    data: WorldModelDataConfig = field(default_factory=WorldModelDataConfig)
+    checkpoint: str = MISSING
+
+
+@dataclass
+class ObeliskConfig:
+    env: EnvConfig = field(default_factory=EnvConfig)
+    agent: AgentConfig = field(default_factory=AgentConfig)
+    worldmodel: WorldModelConfig = field(default_factory=WorldModelConfig)
+    curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)
+    thinking: ThinkingConfig = field(default_factory=ThinkingConfig)
+    logger: LoggerConfig = field(default_factory=LoggerConfig)
+    stage: str = MISSING
+    seed: int = MISSING
+    device: str = MISSING
+    resume: bool = MISSING
+    run_dir: str = MISSING
+    train: TrainConfig = field(default_factory=TrainConfig)
+    eval: EvalConfig = field(default_factory=EvalConfig)
+
+
+ConfigStore.instance().store(name="obelisk_schema", node=ObeliskConfig)
