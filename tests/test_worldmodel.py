@@ -127,6 +127,9 @@ def test_autoencoder_training_reduces_the_bit_error_rate():
     after = evaluate_worldmodel(model, held_out)
     # D starts as a copy of s_t (nets.COPY_GAIN_INIT) and learns the changes on top of it.
     assert before["bit_error_rate"] == pytest.approx(before["baseline_copy_bit_error_rate"])
+    mobs = lambda obs: sum(obs[..., (c - 1) * C.N_CELLS:c * C.N_CELLS].sum() for c in C.MOBS)  # noqa: E731
+    copied = float(mobs(held_out.obs[:, :-1].float()) / mobs(held_out.obs[:, 1:].float()))
+    assert before["mobs_kept"] == pytest.approx(copied)  # a copy keeps every mob (that lives)
     assert after["bit_error_rate"] < 0.85 * after["baseline_copy_bit_error_rate"]
     assert after["reward_mae"] < before["reward_mae"]
 

@@ -26,6 +26,7 @@ import torch
 from torch.nn import functional as F
 from tqdm import tqdm
 
+from obelisk.env import cells as C
 from obelisk.worldmodel.data import TrialData
 from obelisk.worldmodel.nets import WorldModel, bits_to_index
 
@@ -125,6 +126,11 @@ def train_predictor(model: WorldModel, data: TrialData, steps: int, lr: float, b
     return history
 
 
+def mob_bits(obs: torch.Tensor) -> float:
+    """How many zombie, cow and angel bits binary observations hold, in all."""
+    return sum(obs[..., (code - 1) * C.N_CELLS:code * C.N_CELLS].sum().item() for code in C.MOBS)
+
+
 @torch.no_grad()
 def _chunk_sums(model: WorldModel, obs, action, reward) -> dict:
     """Sums over one chunk of whole trials of every quantity ``evaluate_worldmodel`` averages."""
@@ -136,6 +142,8 @@ def _chunk_sums(model: WorldModel, obs, action, reward) -> dict:
     top1 = logits.argmax(-1)
     predicted_obs, _ = model.decode_index(s, action, top1)
     return {"bit_errors": wrong.sum().item(), "exact": (~wrong.any(-1)).sum().item(),
+            "mobs_true": mob_bits(s_next), "mobs_decoded": mob_bits((obs_logits > 0).float()),
+            "mobs_predicted": mob_bits(predicted_obs),
             "reward_abs": (reward_hat.clamp(-10.0, 10.0) - reward).abs().sum().item(),
             "copy_errors": (s != s_next).sum().item(),
             "ce": F.cross_entropy(logits.flatten(0, 1), target.flatten(), reduction="sum").item(),
@@ -152,7 +160,9 @@ def evaluate_worldmodel(model: WorldModel, data: TrialData, chunk_trials: int = 
     E(s, a, r, s')) binarised, against the truth; baseline_copy_bit_error_rate: predicting
     s' = s. predictor_cross_entropy (nats), predictor_top1, predictor_perplexity: P against E's
     latent; predicted_bit_error_rate: D with P's most likely latent. latents_used: distinct
-    latents E gives the data.
+    latents E gives the data. mobs_kept, predicted_mobs_kept: mob bits (zombies, cows, angels)
+    in D's binarised output, with E's latent or P's most likely one, over those in the truth
+    (mobs die only by a killer or an angel: well below 1 means imagined mobs vanish).
     """
     was_training = model.training
     model.eval()
@@ -172,4 +182,6 @@ def evaluate_worldmodel(model: WorldModel, data: TrialData, chunk_trials: int = 
             "predictor_cross_entropy": ce, "predictor_top1": totals["top1"] / n,
             "predictor_perplexity": math.exp(min(ce, 50.0)),
             "predicted_bit_error_rate": totals["predicted_bit_errors"] / (n * bits),
-            "latents_used": int(torch.unique(torch.cat(latents)).numel())}
+            "latents_used": int(torch.unique(torch.cat(latents)).numel()),
+            "mobs_kept": totals["mobs_decoded"] / max(totals["mobs_true"], 1.0),
+            "predicted_mobs_kept": totals["mobs_predicted"] / max(totals["mobs_true"], 1.0)}
