@@ -235,3 +235,21 @@ def test_each_collection_batch_plays_fresh_training_tasks(smoke_cfg):
     first = {tuple(s.nonzero().flatten().tolist()) for s in starts[:batch]}
     second = {tuple(s.nonzero().flatten().tolist()) for s in starts[batch:]}
     assert len(first) == len(second) == cfg.worldmodel.data.n_tasks and not first & second
+
+
+def test_the_free_run_diagnostic_counts_the_simulators_mobs_exactly():
+    """scripts/worldmodel_diagnostics.py free-run on the shipped world model: the test task starts
+    with 4 zombies, 1 cow, 4 angels and the agent, and the simulator never adds a mob."""
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    out = subprocess.run([sys.executable, "scripts/worldmodel_diagnostics.py", "free-run", "--threads", "1"],
+                         cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
+    rows = [line.split() for line in out.splitlines()[1:]]
+    assert [r[:2] for r in rows[:5]] == [["test", s] for s in ("1", "5", "10", "20", "30")]
+    first = [float(v) for v in rows[0][2:]]
+    assert first[1:4] == [1.0, 4.0, 1.0] and 3.5 <= first[0] <= 4.0
+    sims = [[float(v) for v in r[2:6]] for r in rows[:5]]
+    assert all(later[0] <= earlier[0] for earlier, later in zip(sims, sims[1:]))  # zombies only die
