@@ -2,7 +2,7 @@
 
     python scripts/worldmodel_diagnostics.py metrics checkpoints/cpu/worldmodel.pt
     python scripts/worldmodel_diagnostics.py free-run checkpoints/cpu/worldmodel.pt
-    python scripts/worldmodel_diagnostics.py ed-probe --steps 1500 --gains 5,2,1 --hidden 256
+    python scripts/worldmodel_diagnostics.py ed-probe --steps 1500 --gains 5,2,1 --hidden 256 --reward-weight 1
 
 ``metrics`` re-runs ``stage=train_worldmodel``'s held-out evaluation (same seeds, the shipped
 agent's episodes). ``free-run`` counts the mobs of the world model and the simulator over a
@@ -72,7 +72,7 @@ def free_run(cfg, checkpoint: str) -> None:
                 print(name, t + 1, *counts)
 
 
-def ed_probe(cfg, steps: int, gains: list[float], hidden: int) -> None:
+def ed_probe(cfg, steps: int, gains: list[float], hidden: int, reward_weight: float) -> None:
     agent, _ = load_models(cfg, need_worldmodel=False)
     train, held = _episodes(agent, cfg, 500, seed=101), _episodes(agent, cfg, 100, seed=202)
     flat = torch.arange(held.n_transitions)
@@ -82,13 +82,13 @@ def ed_probe(cfg, steps: int, gains: list[float], hidden: int) -> None:
         torch.manual_seed(0)
         model = WorldModel(**dict(cfg.worldmodel.sizes, hidden_autoencoder=hidden))
         start = time.time()
-        train_autoencoder(model, train, steps, 1e-3, 256, seed=0)
+        train_autoencoder(model, train, steps, 1e-3, 256, reward_weight=reward_weight, seed=0)
         with torch.no_grad():
             decoded = torch.cat([model.decode_index(s[k:k + 4096], a[k:k + 4096], model.latent_index(
                 s[k:k + 4096], a[k:k + 4096], r[k:k + 4096], s_next[k:k + 4096]))[0]
                 for k in range(0, len(s), 4096)])
         wrong = (decoded != s_next).float()
-        print(f"gain {gain} hidden {hidden}: {steps} steps in {time.time() - start:.0f} s, bit error "
+        print(f"gain {gain} hidden {hidden} reward weight {reward_weight:g}: {steps} steps in {time.time() - start:.0f} s, bit error "
               f"{wrong.mean():.5f} (copying {(s != s_next).float().mean():.5f}), exact "
               f"{(wrong.sum(-1) == 0).float().mean():.3f}, mobs kept {mob_bits(decoded) / mob_bits(s_next):.3f}")
 
@@ -100,6 +100,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=1500)
     parser.add_argument("--gains", default="5")
     parser.add_argument("--hidden", type=int, default=256)
+    parser.add_argument("--reward-weight", type=float, default=1.0)
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
@@ -109,7 +110,7 @@ def main() -> None:
     elif args.what == "free-run":
         free_run(cfg, args.checkpoint)
     else:
-        ed_probe(cfg, args.steps, [float(g) for g in args.gains.split(",")], args.hidden)
+        ed_probe(cfg, args.steps, [float(g) for g in args.gains.split(",")], args.hidden, args.reward_weight)
 
 
 if __name__ == "__main__":
