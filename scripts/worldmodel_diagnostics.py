@@ -27,7 +27,7 @@ from obelisk.env import cells as C
 from obelisk.evaluate import load_models
 from obelisk.tasks import test_task
 from obelisk.tasks.generate import random_tasks
-from obelisk.train.worldmodel import _episodes
+from obelisk.train.worldmodel import agent_episodes
 from obelisk.worldmodel import WorldModel, WorldModelEnv, evaluate_worldmodel, load_worldmodel
 from obelisk.worldmodel.train import mob_bits, train_autoencoder
 
@@ -43,7 +43,7 @@ def metrics(cfg, checkpoint: str) -> None:
     agent, _ = load_models(cfg, need_worldmodel=False)
     model, _ = load_worldmodel(checkpoint, sizes=dict(cfg.worldmodel.sizes))
     for name, test in (("heldout", False), ("test_task", True)):
-        held = _episodes(agent, cfg, cfg.worldmodel.data.eval_episodes, int(cfg.seed) + 13 + test, test=test)
+        held = agent_episodes(agent, cfg, cfg.worldmodel.data.eval_episodes, int(cfg.seed) + 13 + test, test=test)
         print(name, json.dumps({k: round(v, 4) for k, v in evaluate_worldmodel(model, held).items()}))
 
 
@@ -74,7 +74,7 @@ def free_run(cfg, checkpoint: str) -> None:
 
 def ed_probe(cfg, steps: int, gains: list[float], hidden: int, reward_weight: float) -> None:
     agent, _ = load_models(cfg, need_worldmodel=False)
-    train, held = _episodes(agent, cfg, 500, seed=101), _episodes(agent, cfg, 100, seed=202)
+    train, held = agent_episodes(agent, cfg, 500, seed=101), agent_episodes(agent, cfg, 100, seed=202)
     flat = torch.arange(held.n_transitions)
     s, a, r, s_next = held.transitions(flat // held.trial_steps, flat % held.trial_steps)
     for gain in gains:

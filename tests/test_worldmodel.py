@@ -223,13 +223,13 @@ def test_training_steps_run_through_the_progress_bar():
 def test_each_collection_batch_plays_fresh_training_tasks(smoke_cfg):
     """The world model's data covers n_tasks new random tasks per env batch, not one set replayed."""
     from obelisk.agent import LSTMActorCritic
-    from obelisk.train.worldmodel import _episodes
+    from obelisk.train.worldmodel import agent_episodes
 
     cfg = smoke_cfg()
     probe = GridWorldEnv([test_task()])
     agent = LSTMActorCritic(probe.observation_spec, probe.action_spec, hidden_size=8)
     batch = cfg.worldmodel.data.batch
-    data = _episodes(agent, cfg, 2 * batch, seed=5)
+    data = agent_episodes(agent, cfg, 2 * batch, seed=5)
     assert data.episode.unique().tolist() == list(range(2 * batch))
     starts = data.obs[data.trial == 0, 0]
     first = {tuple(s.nonzero().flatten().tolist()) for s in starts[:batch]}

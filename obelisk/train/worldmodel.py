@@ -19,7 +19,7 @@ from obelisk.worldmodel import (TrialData, WorldModel, collect_transitions, eval
                                 save_worldmodel, train_autoencoder, train_predictor)
 
 
-def _episodes(agent, cfg, n_episodes: int, seed: int, test: bool = False):
+def agent_episodes(agent, cfg, n_episodes: int, seed: int, test: bool = False):
     """``n_episodes`` episodes of the agent thinking in the simulator, as whole-trial data.
 
     Each env batch (``data.batch`` episodes) plays ``data.n_tasks`` fresh random tasks, so the
@@ -65,17 +65,17 @@ def train_worldmodel(cfg, agent, logger, run_dir: str) -> tuple[WorldModel, dict
     torch.manual_seed(seed)
     model = WorldModel(**wm.sizes)
     ae, pr, data = wm.autoencoder, wm.predictor, wm.data
-    train_autoencoder(model, _episodes(agent, cfg, data.autoencoder_episodes, seed + 11),
+    train_autoencoder(model, agent_episodes(agent, cfg, data.autoencoder_episodes, seed + 11),
                       ae.steps, ae.lr, ae.batch_size, reward_weight=ae.reward_weight, seed=seed,
                       log_every=max(1, ae.steps // 20), log=_logged(logger, "worldmodel/ae"),
                       progress=progress_bar)
-    train_predictor(model, _episodes(agent, cfg, data.predictor_episodes, seed + 12),
+    train_predictor(model, agent_episodes(agent, cfg, data.predictor_episodes, seed + 12),
                     pr.steps, pr.lr, pr.batch_size, grad_clip=pr.grad_clip, seed=seed,
                     log_every=max(1, pr.steps // 20), log=_logged(logger, "worldmodel/p", ae.steps),
                     progress=progress_bar)
     metrics = {}
     for name, test in (("heldout", False), ("test_task", True)):
-        held = _episodes(agent, cfg, data.eval_episodes, seed + 13 + test, test=test)
+        held = agent_episodes(agent, cfg, data.eval_episodes, seed + 13 + test, test=test)
         metrics.update({f"{name}/{k}": v for k, v in evaluate_worldmodel(model, held).items()})
     logger.log({f"worldmodel/{k}": v for k, v in metrics.items()}, step=ae.steps + pr.steps)
     path = os.path.join(run_dir, wm.checkpoint)
