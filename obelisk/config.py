@@ -21,7 +21,8 @@ import obelisk.schema  # noqa: F401  registers obelisk_schema, which conf/config
 
 STAGES = ("train_agent", "train_worldmodel", "evaluate", "watch", "all")
 THINKING_MODES = ("simulator", "worldmodel", "encoded", "none")
-EVAL_MODES = THINKING_MODES + ("blank",)  # blank: simulator thinking with all-zero observations
+EVAL_MODES = THINKING_MODES + ("blank", "decoy")  # blank: simulator thinking with all-zero
+# observations; decoy: simulator thinking about another task of the batch (needs eval.pool_file)
 TRAIN_THINKING_MODES = ("simulator", "none")  # training never thinks in a learned model
 ADVANTAGES = ("gae", "mc")
 GRADIENTS = ("rollout", "recompute")  # how the loss gets the LSTM's graph (conf/agent/lstm.yaml)
@@ -111,6 +112,8 @@ def validate(cfg: DictConfig) -> None:
         if cfg.eval.task_file is not None:
             raise ValueError("eval.task_file and eval.pool_file are both set; choose one")
         load_pool_file(cfg.eval.pool_file)
+    if "decoy" in (cfg.eval.modes or ()) and cfg.eval.pool_file is None:
+        raise ValueError("eval.modes holds 'decoy', which imagines another task of a pool; set eval.pool_file")
 
 
 # -- the command line: expected errors in one line -----------------------------------

@@ -35,17 +35,24 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
     standard error over envs of (last-trial reward - first-trial reward), the thinking gain.
     """
     tasks = task if isinstance(task, list) else [task or test_task()]
-    real = GridWorldEnv(tasks, replicas=max(1, n_envs // len(tasks)), seed=seed, device=device,
+    replicas = max(1, n_envs // len(tasks))
+    decoy = thinking_cfg.get("decoy", False)
+    if decoy and len(tasks) < 2:
+        raise ValueError("decoy thinking imagines another task of the batch: it needs several tasks "
+                         "(eval.pool_file)")
+    real = GridWorldEnv(tasks, replicas=replicas, seed=seed, device=device,
                         random_flip=[t.name for t in tasks] == ["test"], **env_cfg)
     env = make_thinking_env(real, thinking_cfg["mode"], seed, thinking_cfg["n_thinking_trials"],
                             thinking_cfg["trial_steps"], thinking_cfg.get("rewards") or None,
-                            thinking_cfg.get("blank", False), worldmodel)
+                            thinking_cfg.get("blank", False), worldmodel,
+                            decoy_shift=replicas if decoy else 0)
     final = run_episode(agent, env, seed)
     has_door = bool(real.has_angel_door().all())
     returns = final["trial_return"].double()
     gain = returns[:, -1] - returns[:, 0]
     return {
-        "thinking": thinking_cfg["mode"] + ("+blank" if thinking_cfg.get("blank") else ""),
+        "thinking": thinking_cfg["mode"] + ("+blank" if thinking_cfg.get("blank") else "")
+        + ("+decoy" if decoy else ""),
         "n_envs": real.batch_size[0],
         "trial_reward": [round(v, 4) for v in final["trial_return"].mean(0).tolist()],
         "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()]
@@ -128,6 +135,8 @@ def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu") -> dic
             thinking.update(rewards={}, blank=False)
         if mode == "blank":  # simulator thinking that shows nothing
             thinking.update(mode="simulator", blank=True)
+        if mode == "decoy":  # simulator thinking about another task of the pool
+            thinking.update(mode="simulator", decoy=True)
         results.append(evaluate(agent, env_cfg, thinking, cfg.eval.n_envs, seed=int(cfg.seed),
                                 task=task, worldmodel=worldmodel, device=device))
     out = results[0] if len(results) == 1 else {"results": results}

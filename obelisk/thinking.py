@@ -61,19 +61,22 @@ class ThinkingEnv(EnvBase):
         shadow: a simulator copy replaying the imagined actions for ground truth; built
             automatically when the imagination is not a simulator with the real rewards.
         blank_imagination: show all-zero observations while thinking (a baseline).
+        decoy_shift: imagine env ``(i + decoy_shift) % B``'s task instead of env ``i``'s (a
+            baseline: realistic imagined trials that say nothing about the real one). 0: off.
     """
 
     batch_locked = True
 
     def __init__(self, real: GridWorldEnv, imagination: EnvBase | None = None,
                  n_thinking_trials: int = 3, trial_steps: int = 30,
-                 shadow: GridWorldEnv | None | bool = True, blank_imagination: bool = False):
+                 shadow: GridWorldEnv | None | bool = True, blank_imagination: bool = False,
+                 decoy_shift: int = 0):
         super().__init__(device=real.device, batch_size=real.batch_size)
         self.real, self.imagination = real, imagination
         self.n_thinking = n_thinking_trials if imagination is not None else 0
         self.n_trials = self.n_thinking + 1
         self.trial_steps, self.total_steps = trial_steps, self.n_trials * trial_steps
-        self.blank_imagination = blank_imagination
+        self.blank_imagination, self.decoy_shift = blank_imagination, int(decoy_shift)
         if self.n_thinking and imagination.batch_size != real.batch_size:
             raise ValueError(f"imagination batch {tuple(imagination.batch_size)} != real batch "
                              f"{tuple(real.batch_size)}")
@@ -121,7 +124,10 @@ class ThinkingEnv(EnvBase):
         return self.trial() < self.n_thinking
 
     def _start_imagined_trial(self) -> TensorDictBase:
-        init = TensorDict({INIT_STATE: self._init_state}, batch_size=self.batch_size)
+        start = self._init_state
+        if self.decoy_shift:  # env i imagines env i + shift's task
+            start = start.apply(lambda x: x.roll(-self.decoy_shift, dims=0))
+        init = TensorDict({INIT_STATE: start}, batch_size=self.batch_size)
         if self.shadow is not None:
             self.shadow.reset(init.clone())
         return self.imagination.reset(init)
@@ -189,7 +195,7 @@ IMAGINATIONS = ("simulator", "worldmodel", "encoded", "none")
 
 def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trials: int = 3,
                       trial_steps: int = 30, rewards: dict | None = None,
-                      blank: bool = False, worldmodel=None) -> ThinkingEnv:
+                      blank: bool = False, worldmodel=None, decoy_shift: int = 0) -> ThinkingEnv:
     """A ThinkingEnv over ``real`` whose imagination is named by ``mode`` (see ``IMAGINATIONS``).
 
     ``rewards`` overrides rewards inside a simulator imagination only (the causal
@@ -213,4 +219,5 @@ def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trial
     else:
         from obelisk.worldmodel import EncodedEnv
         imagination = EncodedEnv(simulator_like(real, seed=seed + 1), worldmodel)
-    return ThinkingEnv(real, imagination, n_thinking_trials, trial_steps, blank_imagination=blank)
+    return ThinkingEnv(real, imagination, n_thinking_trials, trial_steps, blank_imagination=blank,
+                       decoy_shift=decoy_shift)

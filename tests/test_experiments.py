@@ -56,10 +56,10 @@ def test_evaluating_on_a_training_pool_plays_every_pool_task(smoke_cfg, tmp_path
     cfg = smoke_cfg(f"eval.pool_file={pool_file}", f"eval.agent_checkpoint={tmp_path / 'agent.pt'}",
                     "eval.n_envs=20")
     validate(cfg)
-    out = evaluate_stage(cfg, ["simulator", "blank"])
+    out = evaluate_stage(cfg, ["simulator", "blank", "decoy"])
     n_tasks = len(json.loads(pool_file.read_text())["tasks"])
     for result in out["results"]:
         assert result["n_envs"] == n_tasks * (20 // n_tasks)
         assert result["door_open"] is None and len(result["trial_reward"]) == 4
-    assert [r["thinking"] for r in out["results"]] == ["simulator", "simulator+blank"]
-    assert len((tmp_path / "results.md").read_text().splitlines()) == 4
+    assert [r["thinking"] for r in out["results"]] == ["simulator", "simulator+blank", "simulator+decoy"]
+    assert len((tmp_path / "results.md").read_text().splitlines()) == 5

@@ -46,6 +46,17 @@ def test_every_trial_starts_from_the_real_initial_state():
     assert torch.equal(real.initial_state()["grid"], env.imagination.initial_state()["grid"])
 
 
+def test_a_decoy_imagines_the_next_tasks_start_and_the_real_trial_its_own():
+    real = GridWorldEnv([test_task(), Task.from_ascii(BOXED)], replicas=2, seed=0)
+    env = make_thinking_env(real, "simulator", seed=0, decoy_shift=2)  # env i imagines env i + 2
+    rollout = _rollout(env)
+    seen = rollout["observation"][..., :C.BINARY_SIZE]
+    own = _rollout(make_thinking_env(real, "simulator", seed=0))["observation"][:, 0, :C.BINARY_SIZE]
+    for t in (0, 30, 60):
+        assert torch.equal(seen[:, t], own.roll(-2, dims=0))  # envs 0, 1 see BOXED; 2, 3 the test task
+    assert torch.equal(seen[:, 90], own)
+
+
 def test_flags_and_time_fraction():
     real = GridWorldEnv([test_task()], replicas=2, seed=0)
     rollout = _rollout(ThinkingEnv(real, simulator_like(real, seed=1)))
