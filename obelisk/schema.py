@@ -38,6 +38,7 @@ class EnvConfig:
 class NetConfig:
     _target_: str = MISSING
     hidden_size: int = MISSING
+    egocentric_radius: int = 0
 
 
 @dataclass
@@ -50,6 +51,7 @@ class LossConfig:
     max_grad_norm: float = MISSING
     reward_scale: float = MISSING
     advantage_norm: bool = MISSING
+    standardize_advantage: bool = False
     gradient: str = MISSING
 
 

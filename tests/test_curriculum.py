@@ -141,6 +141,18 @@ def test_a_full_cycle_with_observe_and_the_state_dict_round_trip(tmp_path):
     assert restored.generated == pool.generated == 20
 
 
+def test_the_state_dict_keeps_reward_scales_and_reads_older_ones_as_one():
+    from dataclasses import replace
+    pool = TaskPool(n_tasks=4, replicas=1)
+    pool.set_tasks([replace(t, reward_scale=-1.0 if i % 2 else 1.0) for i, t in enumerate(pool.tasks)])
+    restored = TaskPool(n_tasks=4, replicas=1)
+    restored.load_state_dict(pool.state_dict())
+    assert [t.reward_scale for t in restored.tasks] == [1.0, -1.0, 1.0, -1.0]
+    older = {k: v for k, v in pool.state_dict().items() if k != "reward_scales"}
+    restored.load_state_dict(older)
+    assert [t.reward_scale for t in restored.tasks] == [1.0] * 4
+
+
 def test_load_state_dict_refuses_withheld_tasks():
     pool = TaskPool(n_tasks=1, replicas=1)
     state = pool.state_dict()

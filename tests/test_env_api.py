@@ -134,3 +134,16 @@ def test_withheld_tasks_raise_naming_the_task():
     with pytest.raises(WithheldTaskError, match="task test .*zombie\\+angel\\+killer"):
         GridWorldEnv([test_task()], withheld=["zombie", "angel", "killer"])
     GridWorldEnv([test_task()], withheld=["zombie", "angel", "fruit_tree"])  # not all present
+
+
+def test_a_tasks_reward_scale_multiplies_its_rewards_only():
+    """The same world and actions; the rewards of the task with scale -1 are negated, others kept."""
+    from dataclasses import replace
+    tasks = mixed_tasks()
+    scaled = [tasks[0], replace(tasks[1], reward_scale=-1.0), tasks[2]]
+    obs, rewards = rollout(GridWorldEnv(tasks, replicas=2, seed=5))
+    obs_scaled, rewards_scaled = rollout(GridWorldEnv(scaled, replicas=2, seed=5))
+    assert rewards[:, 2:4].abs().sum() > 0  # the test task's zombies touch the agent
+    assert torch.equal(rewards_scaled[:, 2:4], -rewards[:, 2:4])
+    assert torch.equal(rewards_scaled[:, :2], rewards[:, :2]) and torch.equal(rewards_scaled[:, 4:], rewards[:, 4:])
+    assert torch.equal(obs_scaled[..., :C.PREV_REWARD], obs[..., :C.PREV_REWARD])

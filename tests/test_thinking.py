@@ -140,3 +140,26 @@ def test_unknown_mode_and_missing_worldmodel_fail_clearly():
         make_thinking_env(real, "dream", seed=0)
     with pytest.raises(ValueError, match="needs a trained world model"):
         make_thinking_env(real, "worldmodel", seed=0)
+
+
+def test_the_thinking_control_script_trains_resumes_and_scores_both_look_alike_tasks(tmp_path):
+    """scripts/thinking_control.py on the smoke preset: food pays, poison costs (in every
+    imagination, by shadow replay), and a second call resumes from the saved episode."""
+    import json
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    def run(episodes):
+        subprocess.run([sys.executable, "scripts/thinking_control.py", "--episodes", str(episodes),
+                        "--eval-every", "2", "--eval-envs", "40", "--threads", "1", "--out", str(tmp_path),
+                        "preset=smoke"], cwd=ROOT, capture_output=True, text=True, timeout=300, check=True)
+        return [json.loads(line) for line in open(tmp_path / "control.jsonl")]
+
+    rows = run(2)
+    assert [r["episode"] for r in rows] == [1, 2]
+    for mode in ("simulator", "flipped", "blank"):
+        assert rows[-1][f"{mode}/fruit_ring/trial1"] > 0 > rows[-1][f"{mode}/fruit_ring_poison/trial1"]
+    assert rows[-1]["thinking_effect"] == round(rows[-1]["simulator/real_mean"] - rows[-1]["flipped/real_mean"], 3)
+    assert [r["episode"] for r in run(4)] == [1, 2, 4]  # resumed at 2, not retrained from 0

@@ -2,6 +2,8 @@
 net:
   _target_: obelisk.agent.LSTMActorCritic
   hidden_size: 128
+  egocentric_radius: 0  # 0: the paper's flat input; r: re-centre the grid on the agent first, a window
+                        # of 2r+1 (8 sees all from anywhere; obelisk/agent/egocentric.py)
 loss:
   entropy_coeff: 0.01
   critic_coeff: 0.5
@@ -15,6 +17,7 @@ loss:
                          # on 2 CPU cores (benchmarks/train_throughput.py); recompute keeps no per-step graph
   advantage_norm: false  # divide advantages by a running 5-95% range of returns (torchrl PercentileValueNorm);
                          # with reward_scale 0.1 it left the policy near uniform after 200 cpu episodes
+  standardize_advantage: false  # centre and scale the batch's advantages (mean 0, s.d. 1) before the loss
 optim:
   _target_: torch.optim.Adam
   _partial_: true

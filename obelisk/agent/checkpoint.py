@@ -4,12 +4,25 @@ The file records the network's sizes, so the architecture comes from the file;
 sizes that the env fixes (input, actions) must match the env's specs.
 """
 
+from obelisk.agent.egocentric import EgocentricView
 from obelisk.agent.lstm import LSTMActorCritic
 from obelisk.train.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
 
 def agent_signature(agent: LSTMActorCritic) -> dict:
-    return {"hidden_size": agent.hidden_size, "obs_size": agent.obs_size, "n_actions": agent.n_actions}
+    return {"hidden_size": agent.hidden_size, "obs_size": agent.obs_size, "n_actions": agent.n_actions,
+            "egocentric_radius": agent.egocentric_radius}
+
+
+def _egocentric_radius(path: str, lstm_inputs: int, obs_size: int) -> int:
+    """The view radius a checkpoint's LSTM input width implies (0: the flat env input)."""
+    if lstm_inputs == obs_size:
+        return 0
+    for radius in range(1, 9):
+        if EgocentricView(radius).out_size == lstm_inputs:
+            return radius
+    raise CheckpointError(f"checkpoint {path} has an LSTM input of {lstm_inputs}, which neither the "
+                          f"env's input ({obs_size}) nor any egocentric view gives")
 
 
 def save_agent(path: str, agent: LSTMActorCritic, manifest: dict) -> None:
@@ -27,10 +40,11 @@ def load_agent(path: str, observation_spec, action_spec) -> tuple[LSTMActorCriti
         payload = load_checkpoint(path, "agent_training")
     state = payload["agent"]
     hidden = state["lstm.lstm.weight_hh_l0"].shape[1]
-    agent = LSTMActorCritic(observation_spec, action_spec, hidden_size=hidden)
-    want = agent_signature(agent)
-    have = {"obs_size": state["lstm.lstm.weight_ih_l0"].shape[1],
-            "n_actions": state["actor.module.0.module.weight"].shape[0]}
+    lstm_inputs = state["lstm.lstm.weight_ih_l0"].shape[1]
+    radius = _egocentric_radius(path, lstm_inputs, observation_spec["observation"].shape[-1])
+    agent = LSTMActorCritic(observation_spec, action_spec, hidden_size=hidden, egocentric_radius=radius)
+    want = {"lstm_inputs": agent.lstm_input_size, "n_actions": agent.n_actions}
+    have = {"lstm_inputs": lstm_inputs, "n_actions": state["actor.module.0.module.weight"].shape[0]}
     for key, value in have.items():
         if value != want[key]:
             raise CheckpointError(f"checkpoint {path} has {key}={value}, the env needs {key}={want[key]}")

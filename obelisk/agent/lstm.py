@@ -25,16 +25,25 @@ from torchrl.envs import Compose, EnvBase, InitTracker, TransformedEnv
 from torchrl.modules import LSTMModule, OneHotCategorical, ProbabilisticActor, ValueOperator
 from torchrl.modules import set_recurrent_mode
 
+from obelisk.agent.egocentric import EgocentricView
+
 
 class LSTMActorCritic(nn.Module):
     """Policy (``policy``: LSTM then a one-hot categorical actor) and critic heads over ``embed``."""
 
     def __init__(self, observation_spec, action_spec, hidden_size: int = 128,
-                 obs_key: str = "observation"):
+                 obs_key: str = "observation", egocentric_radius: int = 0):
         super().__init__()
         obs_size = observation_spec[obs_key].shape[-1]
         n_actions = action_spec.shape[-1]
         self.obs_size, self.n_actions, self.hidden_size = obs_size, n_actions, hidden_size
+        # Optional fixed re-centring before the LSTM (``egocentric.py``); 0: the paper's flat input.
+        self.view, self.egocentric_radius = None, egocentric_radius
+        if egocentric_radius:
+            view = EgocentricView(egocentric_radius)
+            self.view = TensorDictModule(view, in_keys=[obs_key], out_keys=["lstm_input"])
+            obs_key, obs_size = "lstm_input", view.out_size
+        self.lstm_input_size = obs_size
         self.lstm = LSTMModule(input_size=obs_size, hidden_size=hidden_size,
                                in_key=obs_key, out_key="embed")
         head = TensorDictModule(nn.Linear(hidden_size, n_actions), in_keys=["embed"],
@@ -42,7 +51,8 @@ class LSTMActorCritic(nn.Module):
         self.actor = ProbabilisticActor(head, in_keys=["logits"], spec=action_spec.clone(),
                                         distribution_class=OneHotCategorical, return_log_prob=True)
         self.critic = ValueOperator(nn.Linear(hidden_size, 1), in_keys=["embed"])
-        self.policy = TensorDictSequential(self.lstm, self.actor)
+        front = [self.view] if self.view is not None else []
+        self.policy = TensorDictSequential(*front, self.lstm, self.actor)
 
     def wrap_env(self, env: EnvBase) -> TransformedEnv:
         """Add what the LSTM needs: ``is_init`` flags and zero initial recurrent states."""
@@ -50,6 +60,8 @@ class LSTMActorCritic(nn.Module):
 
     def embed_episodes(self, rollout: TensorDictBase) -> TensorDictBase:
         """Re-run the LSTM over ``[B, T]`` episodes with gradients, then ``next_embed``."""
+        if self.view is not None:
+            self.view(rollout)
         with set_recurrent_mode(True):
             self.lstm(rollout)
         return self.next_embed(rollout)

@@ -103,6 +103,8 @@ class GridWorldEnv(EnvBase):
         self._world = self._initial = self._task_world
         self._doors = self._initial_doors = self._task_doors
         self._t = torch.zeros(batch, dtype=torch.long, device=self.device)
+        scales = torch.tensor([t.reward_scale for t in tasks], dtype=torch.float32)
+        self._reward_scale = scales.repeat_interleave(replicas).to(self.device)  # Task.reward_scale
         self._make_specs(batch)
         self._set_seed(seed)
 
@@ -192,6 +194,7 @@ class GridWorldEnv(EnvBase):
         action = action_index(tensordict["action"])
         draws = rules.sample_draws(self.rng, self.batch_size[0], self.device)
         self._world, reward = rules.step(self._world, action, draws, self.rewards, self.dynamics)
+        reward = reward * self._reward_scale
         self._t = self._t + 1
         return self._output(reward, action)
 

@@ -35,10 +35,17 @@ A..#.#...
 
 @dataclass(frozen=True)
 class Task:
-    """An initial configuration: 9 rows of 9 cell codes."""
+    """An initial configuration: 9 rows of 9 cell codes.
+
+    ``reward_scale`` multiplies every reward the task gives (real and imagined alike). It is 1
+    for every task of the paper; a pair of look-alike tasks with scales 1 and -1 hides what
+    the map's rewards are worth, so only trying them (or imagining it) tells the agent
+    (``scripts/thinking_control.py``).
+    """
 
     rows: tuple[tuple[int, ...], ...]
     name: str = ""
+    reward_scale: float = 1.0
 
     @classmethod
     def from_ascii(cls, text: str, name: str = "") -> "Task":
@@ -68,7 +75,7 @@ class Task:
 
     def flip_lr(self) -> "Task":
         """The mirror image (left-right); the test task's rooms swap sides."""
-        return Task(tuple(tuple(reversed(row)) for row in self.rows), self.name)
+        return Task(tuple(tuple(reversed(row)) for row in self.rows), self.name, self.reward_scale)
 
     def elements(self) -> set[str]:
         """Names of the cell kinds present."""

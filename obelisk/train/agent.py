@@ -99,6 +99,8 @@ class AgentTrainer:
             self.agent.next_embed(rollout)  # the rollout's own embeddings, graph included
         else:
             self.agent.embed_episodes(rollout)  # one fused LSTM pass: the same gradient
+        if self.cfg.agent.loss.standardize_advantage:
+            self._standardize_advantage(rollout)
         losses = self.loss(rollout)
         total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
         if not torch.isfinite(total):
@@ -115,6 +117,13 @@ class AgentTrainer:
         metrics.update({f"train/{k}": float(v.detach()) for k, v in losses.items()},
                        **{"train/grad_norm": float(grad_norm)})
         return metrics
+
+    def _standardize_advantage(self, rollout) -> None:
+        """Write the batch's advantages, centred and scaled to s.d. 1, where A2CLoss reads them."""
+        with torch.no_grad():
+            self.loss.value_estimator(rollout)
+            advantage = rollout["advantage"]
+            rollout["advantage"] = (advantage - advantage.mean()) / (advantage.std() + 1e-8)
 
     def _score_tasks(self, tasks, stream: int) -> torch.Tensor:
         """Scores of ``tasks`` from one episode without gradient (two with the blank baseline)."""
@@ -151,7 +160,8 @@ class AgentTrainer:
 
     # -- checkpoints -----------------------------------------------------------
     def signature(self) -> dict:
-        return {"hidden_size": self.agent.hidden_size, "n_tasks": self.pool.n_tasks,
+        return {"hidden_size": self.agent.hidden_size,
+                "egocentric_radius": self.agent.egocentric_radius, "n_tasks": self.pool.n_tasks,
                 "replicas": self.pool.replicas}
 
     def save(self) -> None:

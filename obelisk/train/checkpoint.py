@@ -43,6 +43,10 @@ def atomic_save(obj, path: str) -> None:
         raise
 
 
+# Signature keys added after checkpoints were shipped, and what an older file without them means.
+SIGNATURE_DEFAULTS = {"egocentric_radius": 0}
+
+
 def save_checkpoint(path: str, payload: dict, kind: str, signature: dict) -> None:
     """Write ``payload`` to ``path`` atomically, with its kind and signature."""
     atomic_save({"kind": kind, "signature": signature, "payload": payload}, path)
@@ -62,7 +66,7 @@ def load_checkpoint(path: str, kind: str, signature: dict | None = None) -> dict
     if data.get("kind") != kind:
         raise CheckpointError(f"checkpoint {path} holds a {data.get('kind')!r}, expected {kind!r}")
     for key, want in (signature or {}).items():
-        have = data["signature"].get(key)
+        have = data["signature"].get(key, SIGNATURE_DEFAULTS.get(key))
         if have != want:
             raise CheckpointError(f"checkpoint {path} was saved with {key}={have}, "
                                   f"this run needs {key}={want}")

@@ -1,0 +1,82 @@
+"""Skill probe: how fast does a training config learn the 10 starting tasks' skills?
+
+Pre-trains an agent from scratch on the starting tasks only (``curriculum.pretrain_episodes``
+is set to the episode count, so no task is ever generated), then plays each starting task
+once on ``--envs`` envs and prints its last-trial reward, then their mean and one JSON line.
+Any Hydra override of ``conf/`` may follow; ``thinking=none`` (one real trial) is 4x cheaper
+and isolates the skills from thinking.
+
+    python scripts/skill_probe.py --episodes 400 thinking=none agent.optim.lr=3e-3
+    python scripts/skill_probe.py --agent checkpoints/cpu/agent.pt thinking=simulator  # no training
+"""
+
+import argparse
+import json
+import os
+import time
+
+import torch
+from hydra import compose, initialize_config_dir
+
+import obelisk.schema  # noqa: F401  registers the config schema
+from obelisk.agent.checkpoint import load_agent
+from obelisk.evaluate import evaluate
+from obelisk.tasks.library import starting_tasks
+from obelisk.train.agent import AgentTrainer
+
+CONF = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "conf")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--episodes", type=int, default=400)
+    parser.add_argument("--envs", type=int, default=500)
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--agent", default=None, help="evaluate this agent checkpoint instead of training")
+    parser.add_argument("--out", default="/tmp/skill_probe", help="run directory (checkpoint, agent)")
+    parser.add_argument("overrides", nargs="*")
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        cfg = compose("config", overrides=["logger=none", f"run_dir={args.out}",
+                                           f"curriculum.pretrain_episodes={args.episodes}", *args.overrides])
+    os.makedirs(args.out, exist_ok=True)
+    trainer = AgentTrainer(cfg, os.path.join(args.out, "agent_training.pt"))
+    start = time.time()
+    if args.agent:
+        trainer.agent, _ = load_agent(args.agent, *_specs())
+    else:
+        for episode in range(args.episodes):
+            metrics = trainer.step()
+            if (episode + 1) % 50 == 0:
+                print(f"episode {episode + 1}: last-trial reward {metrics[f'train/trial{_trials(cfg)}_reward']:.2f}, "
+                      f"entropy {metrics['train/entropy']:.3f}, {time.time() - start:.0f} s", flush=True)
+        trainer.save()
+    train_s = time.time() - start
+    thinking = dict(cfg.thinking, mode=cfg.thinking.train_mode, rewards={}, blank=False)
+    rewards = {task.name: round(evaluate(trainer.agent, trainer.env_cfg, thinking, args.envs, seed=1,
+                                         task=task)["trial_reward"][-1], 3) for task in starting_tasks()}
+    print("| task | last-trial reward |\n|---|---|")
+    for name, reward in rewards.items():
+        print(f"| {name} | {reward:.3f} |")
+    mean = sum(rewards.values()) / len(rewards)
+    print(f"| mean | {mean:.3f} |")
+    print(json.dumps({"episodes": 0 if args.agent else args.episodes, "train_s": round(train_s, 1),
+                      "s_per_episode": round(train_s / max(args.episodes, 1), 3) if not args.agent else None,
+                      "mean": round(mean, 3), "rewards": rewards, "overrides": args.overrides}))
+
+
+def _trials(cfg) -> int:
+    return cfg.thinking.n_thinking_trials + 1 if cfg.thinking.train_mode != "none" else 1
+
+
+def _specs():
+    from obelisk.env import GridWorldEnv
+    from obelisk.tasks import test_task
+
+    probe = GridWorldEnv([test_task()])
+    return probe.observation_spec, probe.action_spec
+
+
+if __name__ == "__main__":
+    main()
