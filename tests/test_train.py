@@ -183,3 +183,30 @@ def test_the_blank_baseline_scores_the_pool_by_what_thinking_is_worth(smoke_cfg,
     metrics = trainer.evaluate()
     assert metrics["eval/thinking_value"] == pytest.approx(
         metrics["eval/trial4_reward"] - metrics["eval/blank_real_reward"])
+
+
+def test_standardised_advantages_are_what_the_loss_reads(smoke_cfg, tmp_path):
+    """``agent.loss.standardize_advantage``: the batch's advantages have mean 0 and s.d. 1, and
+    A2CLoss uses them as given (its objective is -mean(log-prob x advantage))."""
+    trainer = AgentTrainer(smoke_cfg("agent.loss.standardize_advantage=true"), str(tmp_path / "a.pt"))
+    rollout = trainer._play(trainer.pool.tasks, 0, reuse=False)
+    trainer.agent.embed_episodes(rollout)
+    trainer._standardize_advantage(rollout)
+    advantage = rollout["advantage"]
+    assert abs(float(advantage.mean())) < 1e-5 and abs(float(advantage.std()) - 1) < 1e-4
+    log_prob = trainer.agent.actor.get_dist(rollout).log_prob(rollout["action"])
+    expected = -(log_prob * advantage.squeeze(-1)).mean()
+    assert torch.allclose(trainer.loss(rollout)["loss_objective"], expected, atol=1e-5)
+    assert "train/loss_objective" in trainer.step()
+
+
+def test_the_skill_probe_trains_then_scores_the_ten_starting_tasks(tmp_path):
+    import json
+
+    out = subprocess.run([sys.executable, "scripts/skill_probe.py", "--episodes", "2", "--envs", "20",
+                          "--threads", "1", "--out", str(tmp_path), "preset=smoke", "thinking=none"],
+                         cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
+    result = json.loads(out.strip().splitlines()[-1])
+    assert result["episodes"] == 2 and len(result["rewards"]) == 10
+    assert result["rewards"]["dig_to_cows"] >= 0 and result["rewards"]["kill_zombies"] <= 0
+    assert os.path.exists(tmp_path / "agent_training.pt")
