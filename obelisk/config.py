@@ -46,6 +46,7 @@ ABOVE_ZERO = ("agent.optim.lr", "agent.loss.max_grad_norm", "worldmodel.autoenco
 RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": (0, 1),
           "agent.loss.gamma": (0, 1), "agent.loss.lmbda": (0, 1),
           "worldmodel.sizes.latent_bits": (1, 16),  # P's softmax has 2**latent_bits logits
+          "agent.net.egocentric_radius": (0, 8),  # 0: flat input; 8 sees the whole 9x9 world
           "env.dynamics.regrow_steps": (0, 255)}  # the regrowth timers are uint8
 
 

@@ -39,6 +39,7 @@ class NetConfig:
     _target_: str = MISSING
     hidden_size: int = MISSING
     egocentric_radius: int = 0
+    forget_bias: Optional[float] = None
 
 
 @dataclass

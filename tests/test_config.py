@@ -85,6 +85,7 @@ BAD = [  # (overrides, what the one-line message must say)
     (["worldmodel.autoencoder.lr=fast"], "worldmodel.autoencoder.lr=fast: Value 'fast' of type 'str' "
                                          "could not be converted to Float"),
     (["worldmodel.sizes.latent_bits=24"], "worldmodel.sizes.latent_bits=24 must be in [1, 16]"),
+    (["agent.net.egocentric_radius=9"], "agent.net.egocentric_radius=9 must be in [0, 8]"),
     (["eval.modes=[simulator,decoy]"], "eval.modes holds 'decoy', which imagines another task of a pool; "
                                        "set eval.pool_file"),
     (["curriculum.baseline=second_trial"], "curriculum.baseline='second_trial' is unknown; "
