@@ -163,3 +163,21 @@ def test_the_thinking_control_script_trains_resumes_and_scores_both_look_alike_t
         assert rows[-1][f"{mode}/fruit_ring/trial1"] > 0 > rows[-1][f"{mode}/fruit_ring_poison/trial1"]
     assert rows[-1]["thinking_effect"] == round(rows[-1]["simulator/real_mean"] - rows[-1]["flipped/real_mean"], 3)
     assert [r["episode"] for r in run(4)] == [1, 2, 4]  # resumed at 2, not retrained from 0
+
+
+def test_the_agents_lstm_state_carries_from_the_imagined_trials_into_the_real_one():
+    """One TorchRL episode of 120 steps: ``is_init`` only at its start, and each trial's first step
+    starts from the state the previous trial's last step left (never a fresh zero state)."""
+    from obelisk.agent import LSTMActorCritic
+
+    real = GridWorldEnv([test_task()], replicas=3, seed=0)
+    env = make_thinking_env(real, "simulator", seed=0)
+    agent = LSTMActorCritic(env.observation_spec, env.action_spec, hidden_size=8)
+    with torch.no_grad():
+        rollout = agent.wrap_env(env).rollout(env.total_steps, agent.policy, break_when_any_done=False)
+    is_init = rollout["is_init"].squeeze(-1)
+    assert is_init[:, 0].all() and not is_init[:, 1:].any()
+    for start in (30, 60, 90):  # the first step of trials 2, 3 and the real trial 4
+        state = rollout["recurrent_state_h"][:, start]
+        assert state.abs().sum() > 0
+        assert torch.equal(state, rollout["next", "recurrent_state_h"][:, start - 1])
