@@ -210,3 +210,26 @@ def test_the_skill_probe_trains_then_scores_the_ten_starting_tasks(tmp_path):
     assert result["episodes"] == 2 and len(result["rewards"]) == 10
     assert result["rewards"]["dig_to_cows"] >= 0 and result["rewards"]["kill_zombies"] <= 0
     assert os.path.exists(tmp_path / "agent_training.pt")
+
+
+def test_the_reward_prediction_head_learns_from_imagined_rewards_and_resumes(smoke_cfg, tmp_path):
+    """``agent.loss.reward_prediction_coeff``: the head's target is the perceived reward of every
+    step (thinking trials included, where the A2C reward is 0); it trains, saves and resumes,
+    and a checkpoint saved without it is refused in one line."""
+    cfg = smoke_cfg("agent.loss.reward_prediction_coeff=1.0")
+    trainer = AgentTrainer(cfg, str(tmp_path / "aux.pt"))
+    rollout = trainer._play(trainer.pool.tasks, 0, reuse=False)
+    thinking = slice(0, 3 * cfg.thinking.trial_steps)
+    assert rollout["next", "perceived_reward"][:, thinking].abs().sum() > 0
+    assert rollout["next", "reward"][:, thinking].abs().sum() == 0
+    before = trainer.reward_head.weight.clone()
+    assert trainer.step()["train/loss_reward_prediction"] > 0
+    assert not torch.equal(before, trainer.reward_head.weight)
+    trainer.save()
+    resumed = AgentTrainer(cfg, str(tmp_path / "aux.pt"))
+    resumed.load()
+    assert torch.equal(resumed.reward_head.weight, trainer.reward_head.weight)
+    plain = AgentTrainer(smoke_cfg(), str(tmp_path / "plain.pt"))
+    plain.save()
+    with pytest.raises(CheckpointError, match="reward_prediction=False, this run needs reward_prediction=True"):
+        AgentTrainer(cfg, str(tmp_path / "plain.pt")).load()

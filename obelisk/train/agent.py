@@ -59,7 +59,12 @@ class AgentTrainer:
         self.agent = build_agent(observation_spec=probe.observation_spec,
                                  action_spec=probe.action_spec).to(self.device)
         self.loss = make_loss(self.agent, cfg.agent.loss)
-        self.optim = instantiate(cfg.agent.optim)(self.agent.parameters())
+        self.reward_head = None  # the auxiliary next-reward predictor (agent.loss.reward_prediction_coeff)
+        if cfg.agent.loss.reward_prediction_coeff:
+            width = self.agent.hidden_size + self.agent.n_actions
+            self.reward_head = torch.nn.Linear(width, 1).to(self.device)
+        heads = [] if self.reward_head is None else list(self.reward_head.parameters())
+        self.optim = instantiate(cfg.agent.optim)([*self.agent.parameters(), *heads])
         self.episode = 0
         self.last_eval: dict = {}
         self._env, self._env_tasks = None, None
@@ -102,7 +107,10 @@ class AgentTrainer:
         if self.cfg.agent.loss.standardize_advantage:
             self._standardize_advantage(rollout)
         losses = self.loss(rollout)
-        total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
+        if self.reward_head is not None:
+            losses["loss_reward_prediction"] = (self.cfg.agent.loss.reward_prediction_coeff
+                                                * self._reward_prediction_loss(rollout))
+        total = sum(value for key, value in losses.items() if key.startswith("loss_"))
         if not torch.isfinite(total):
             raise FloatingPointError(
                 f"non-finite loss ({float(total)}) at episode {self.episode}; stopped, the last good "
@@ -117,6 +125,15 @@ class AgentTrainer:
         metrics.update({f"train/{k}": float(v.detach()) for k, v in losses.items()},
                        **{"train/grad_norm": float(grad_norm)})
         return metrics
+
+    def _reward_prediction_loss(self, rollout) -> torch.Tensor:
+        """MSE of predicting each step's perceived reward (imagined ones included) from the LSTM's
+        output and the action: a dense reason to keep in memory what the imagined trials showed.
+        Not in the paper; off by default."""
+        inputs = torch.cat([rollout["embed"], rollout["action"].float()], dim=-1)
+        predicted = self.reward_head(inputs).squeeze(-1)
+        target = rollout["next", "perceived_reward"].reshape(predicted.shape)
+        return torch.nn.functional.mse_loss(predicted, target)
 
     def _standardize_advantage(self, rollout) -> None:
         """Write the batch's advantages, centred and scaled to s.d. 1, where A2CLoss reads them."""
@@ -161,13 +178,15 @@ class AgentTrainer:
     # -- checkpoints -----------------------------------------------------------
     def signature(self) -> dict:
         return {"hidden_size": self.agent.hidden_size,
-                "egocentric_radius": self.agent.egocentric_radius, "n_tasks": self.pool.n_tasks,
+                "egocentric_radius": self.agent.egocentric_radius,
+                "reward_prediction": self.reward_head is not None, "n_tasks": self.pool.n_tasks,
                 "replicas": self.pool.replicas}
 
     def save(self) -> None:
         payload = {"episode": self.episode, "agent": self.agent.state_dict(),
                    "optim": self.optim.state_dict(), "pool": self.pool.state_dict(),
-                   "advantage_norm": self._advantage_norm_state()}
+                   "advantage_norm": self._advantage_norm_state(),
+                   "reward_head": None if self.reward_head is None else self.reward_head.state_dict()}
         save_checkpoint(self.checkpoint_path, payload, kind="agent_training", signature=self.signature())
         self._write_pool_history()
 
@@ -183,6 +202,8 @@ class AgentTrainer:
         state = load_checkpoint(self.checkpoint_path, "agent_training", self.signature())
         self.agent.load_state_dict(state["agent"])
         self.optim.load_state_dict(state["optim"])
+        if self.reward_head is not None:  # the signature guarantees that the file has one
+            self.reward_head.load_state_dict(state["reward_head"])
         self.pool.load_state_dict(state["pool"])
         if state.get("advantage_norm") is not None and self.loss.advantage_norm is not None:
             self.loss.advantage_norm.load_state_dict(state["advantage_norm"])

@@ -44,7 +44,7 @@ def atomic_save(obj, path: str) -> None:
 
 
 # Signature keys added after checkpoints were shipped, and what an older file without them means.
-SIGNATURE_DEFAULTS = {"egocentric_radius": 0}
+SIGNATURE_DEFAULTS = {"egocentric_radius": 0, "reward_prediction": False}
 
 
 def save_checkpoint(path: str, payload: dict, kind: str, signature: dict) -> None:

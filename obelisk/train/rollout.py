@@ -14,7 +14,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 # What the A2C loss reads (``embed`` with its graph when the episode is played with gradients).
 LOSS_KEYS = ("observation", "embed", "action", "is_init", "recurrent_state_h", "recurrent_state_c",
              ("next", "reward"), ("next", "done"), ("next", "terminated"), ("next", "truncated"),
-             ("next", "trial_return"), ("next", "trial_door_open"))
+             ("next", "trial_return"), ("next", "trial_door_open"), ("next", "perceived_reward"))
 SUMMARY_KEYS = (("next", "trial_return"), ("next", "trial_door_open"))
 
 
