@@ -60,9 +60,8 @@ class AgentTrainer:
                                  action_spec=probe.action_spec).to(self.device)
         self.loss = make_loss(self.agent, cfg.agent.loss)
         self.reward_head = None  # the auxiliary next-reward predictor (agent.loss.reward_prediction_coeff)
-        if cfg.agent.loss.reward_prediction_coeff:
-            width = self.agent.hidden_size + self.agent.n_actions
-            self.reward_head = torch.nn.Linear(width, 1).to(self.device)
+        if cfg.agent.loss.reward_prediction_coeff:  # one prediction per action: reward(state, action)
+            self.reward_head = torch.nn.Linear(self.agent.hidden_size, self.agent.n_actions).to(self.device)
         heads = [] if self.reward_head is None else list(self.reward_head.parameters())
         self.optim = instantiate(cfg.agent.optim)([*self.agent.parameters(), *heads])
         self.episode = 0
@@ -128,10 +127,10 @@ class AgentTrainer:
 
     def _reward_prediction_loss(self, rollout) -> torch.Tensor:
         """MSE of predicting each step's perceived reward (imagined ones included) from the LSTM's
-        output and the action: a dense reason to keep in memory what the imagined trials showed.
-        Not in the paper; off by default."""
-        inputs = torch.cat([rollout["embed"], rollout["action"].float()], dim=-1)
-        predicted = self.reward_head(inputs).squeeze(-1)
+        output, for the action taken: a dense reason to keep in memory what the imagined trials
+        showed. The head gives one value per action (a head reading the action as a further input
+        could not express "this move eats a fruit, and fruit is poison here"). Not in the paper."""
+        predicted = (self.reward_head(rollout["embed"]) * rollout["action"].float()).sum(-1)
         target = rollout["next", "perceived_reward"].reshape(predicted.shape)
         return torch.nn.functional.mse_loss(predicted, target)
 
