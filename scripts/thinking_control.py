@@ -53,19 +53,37 @@ FRUIT_RING = """
 """
 
 
-def control_tasks() -> list[Task]:
-    food = Task.from_ascii(FRUIT_RING, name="fruit_ring")
+# The easier map: four trees next to the agent, so one move eats and the sign acts on that move
+# directly; in the ring every use of the sign is an interaction with where the trees are.
+FRUIT_CROSS = """
+.........
+.........
+.........
+....T....
+...T@T...
+....T....
+.........
+.........
+.........
+"""
+MAPS = {"ring": FRUIT_RING, "cross": FRUIT_CROSS}
+
+
+def control_tasks(layout: str = "ring") -> list[Task]:
+    """The food task and its poison look-alike (named ``fruit_ring`` and ``fruit_ring_poison``
+    whatever the layout, so that logs compare)."""
+    food = Task.from_ascii(MAPS[layout], name="fruit_ring")
     return [food, replace(food, name="fruit_ring_poison", reward_scale=-1.0)]
 
 
-def evaluate_control(trainer, n_envs: int, seed: int) -> dict:
+def evaluate_control(trainer, n_envs: int, seed: int, layout: str = "ring") -> dict:
     """Real-trial (and first-trial) reward per task in the three imaginations."""
     base = dict(trainer.cfg.thinking, mode="simulator", rewards={}, blank=False)
     modes = {"simulator": base, "flipped": dict(base, rewards={"fruit": -trainer.env_cfg["rewards"]["fruit"]}),
              "blank": dict(base, blank=True)}
     out = {}
     for mode, thinking in modes.items():
-        for task in control_tasks():
+        for task in control_tasks(layout):
             result = evaluate(trainer.agent, trainer.env_cfg, thinking, n_envs, seed=seed, task=task)
             rewards = result["trial_reward"]
             out[f"{mode}/{task.name}/trial1"] = round(rewards[0], 3)
@@ -84,6 +102,8 @@ def main() -> None:
     parser.add_argument("--eval-envs", type=int, default=1000, help="per task")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--out", required=True)
+    parser.add_argument("--map", choices=sorted(MAPS), default="ring", help="ring: 8 trees two cells away; "
+                        "cross: 4 trees next to the agent")
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
@@ -92,7 +112,7 @@ def main() -> None:
                                            f"curriculum.pretrain_episodes={args.episodes}", *args.overrides])
     os.makedirs(args.out, exist_ok=True)
     trainer = AgentTrainer(cfg, os.path.join(args.out, "agent_training.pt"))
-    trainer.pool.set_tasks(tile(control_tasks(), trainer.pool.n_tasks))
+    trainer.pool.set_tasks(tile(control_tasks(args.map), trainer.pool.n_tasks))
     if os.path.exists(trainer.checkpoint_path):
         trainer.load()
     log = os.path.join(args.out, "control.jsonl")
@@ -104,7 +124,7 @@ def main() -> None:
         if trainer.episode % args.eval_every == 0 or trainer.episode == 1:
             row = {"episode": trainer.episode, "s": round(time.time() - start),
                    "train_real": round(metrics[f"train/trial{cfg.thinking.n_thinking_trials + 1}_reward"], 3),
-                   **evaluate_control(trainer, args.eval_envs, seed=trainer.episode)}
+                   **evaluate_control(trainer, args.eval_envs, seed=trainer.episode, layout=args.map)}
             with open(log, "a") as f:
                 f.write(json.dumps(row) + "\n")
             print(json.dumps(row), flush=True)

@@ -181,3 +181,18 @@ def test_the_agents_lstm_state_carries_from_the_imagined_trials_into_the_real_on
         state = rollout["recurrent_state_h"][:, start]
         assert state.abs().sum() > 0
         assert torch.equal(state, rollout["next", "recurrent_state_h"][:, start - 1])
+
+
+def test_the_thinking_controls_cross_map_feeds_and_poisons_from_the_first_move(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    subprocess.run([sys.executable, "scripts/thinking_control.py", "--map", "cross", "--episodes", "1",
+                    "--eval-envs", "40", "--threads", "1", "--out", str(tmp_path), "preset=smoke"],
+                   cwd=ROOT, capture_output=True, text=True, timeout=300, check=True)
+    row = json.loads(open(tmp_path / "control.jsonl").readline())
+    # Four trees next to the agent: a random walk eats several per trial (the ring gives under 2).
+    assert row["simulator/fruit_ring/trial1"] > 3 and row["simulator/fruit_ring_poison/trial1"] < -3
