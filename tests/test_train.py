@@ -148,6 +148,7 @@ def test_backprop_through_the_rollout_equals_rerunning_the_lstm(smoke_cfg, tmp_p
     replay = rollout.detach().clone()
 
     def gradient(td):
+        trainer._write_advantage(td)
         losses = trainer.loss(td)
         total = losses["loss_objective"] + losses["loss_critic"] + losses["loss_entropy"]
         grads = torch.autograd.grad(total, list(trainer.agent.parameters()))
@@ -185,13 +186,37 @@ def test_the_blank_baseline_scores_the_pool_by_what_thinking_is_worth(smoke_cfg,
         metrics["eval/trial4_reward"] - metrics["eval/blank_real_reward"])
 
 
+def test_the_policy_loss_does_not_backpropagate_through_the_advantage(smoke_cfg, tmp_path):
+    """The critic shares the LSTM: an advantage computed from the graph-carrying ``embed`` would let
+    ``-(log_prob * advantage)`` train the LSTM through the value. The trainer's advantage has no
+    graph, and the objective's gradient is exactly the score-function one."""
+    trainer = AgentTrainer(smoke_cfg("agent.loss.advantage_norm=false"), str(tmp_path / "a.pt"))
+    rollout = trainer._play(trainer.pool.tasks, 0, reuse=False)
+    trainer.agent.embed_episodes(rollout)
+    trainer._write_advantage(rollout)
+    assert not rollout["advantage"].requires_grad and not rollout["value_target"].requires_grad
+    lstm = list(trainer.agent.lstm.parameters())
+
+    def lstm_gradient(loss):
+        return torch.cat([g.flatten() for g in torch.autograd.grad(loss, lstm, retain_graph=True)])
+
+    log_prob = trainer.agent.actor.get_dist(rollout).log_prob(rollout["action"])
+    score_function = -(log_prob * rollout["advantage"].squeeze(-1)).mean()
+    objective = trainer.loss(rollout)["loss_objective"]
+    assert torch.allclose(lstm_gradient(objective), lstm_gradient(score_function), atol=1e-7)
+    # What A2CLoss does left to itself: the advantage then carries the LSTM's graph.
+    rollout.exclude("advantage", "value_target", inplace=True)
+    trainer.loss.value_estimator(rollout)
+    assert rollout["advantage"].requires_grad
+
+
 def test_standardised_advantages_are_what_the_loss_reads(smoke_cfg, tmp_path):
     """``agent.loss.standardize_advantage``: the batch's advantages have mean 0 and s.d. 1, and
     A2CLoss uses them as given (its objective is -mean(log-prob x advantage))."""
     trainer = AgentTrainer(smoke_cfg("agent.loss.standardize_advantage=true"), str(tmp_path / "a.pt"))
     rollout = trainer._play(trainer.pool.tasks, 0, reuse=False)
     trainer.agent.embed_episodes(rollout)
-    trainer._standardize_advantage(rollout)
+    trainer._write_advantage(rollout)
     advantage = rollout["advantage"]
     assert abs(float(advantage.mean())) < 1e-5 and abs(float(advantage.std()) - 1) < 1e-4
     log_prob = trainer.agent.actor.get_dist(rollout).log_prob(rollout["action"])

@@ -103,8 +103,7 @@ class AgentTrainer:
             self.agent.next_embed(rollout)  # the rollout's own embeddings, graph included
         else:
             self.agent.embed_episodes(rollout)  # one fused LSTM pass: the same gradient
-        if self.cfg.agent.loss.standardize_advantage:
-            self._standardize_advantage(rollout)
+        self._write_advantage(rollout)
         losses = self.loss(rollout)
         if self.reward_head is not None:
             losses["loss_reward_prediction"] = (self.cfg.agent.loss.reward_prediction_coeff
@@ -134,12 +133,25 @@ class AgentTrainer:
         target = rollout["next", "perceived_reward"].reshape(predicted.shape)
         return torch.nn.functional.mse_loss(predicted, target)
 
-    def _standardize_advantage(self, rollout) -> None:
-        """Write the batch's advantages, centred and scaled to s.d. 1, where A2CLoss reads them."""
+    def _write_advantage(self, rollout) -> None:
+        """Write ``advantage`` and ``value_target``, computed without a graph, where A2CLoss reads them.
+
+        Left to itself, A2CLoss runs its value estimator on the rollout with the critic's
+        parameters detached, but the critic's input ``embed`` comes from the LSTM that the actor
+        shares: the advantage then carries the LSTM's graph, and the policy loss
+        ``-(log_prob * advantage)`` pushes the LSTM to change every state's value, a gradient
+        hundreds of times larger than the policy's own (``tests/test_train.py``).
+        """
         with torch.no_grad():
-            self.loss.value_estimator(rollout)
-            advantage = rollout["advantage"]
-            rollout["advantage"] = (advantage - advantage.mean()) / (advantage.std() + 1e-8)
+            values = rollout.select("embed", ("next", "embed"), ("next", "reward"), ("next", "done"),
+                                    ("next", "terminated")).detach().clone()
+            self.loss.value_estimator(values)
+        advantage, target = values["advantage"], values["value_target"]
+        if self.loss.advantage_norm is not None:  # A2CLoss updates it only for its own estimate
+            self.loss.advantage_norm.update(target)
+        if self.cfg.agent.loss.standardize_advantage:
+            advantage = (advantage - advantage.mean()) / (advantage.std() + 1e-8)
+        rollout["advantage"], rollout["value_target"] = advantage, target
 
     def _score_tasks(self, tasks, stream: int) -> torch.Tensor:
         """Scores of ``tasks`` from one episode without gradient (two with the blank baseline)."""
