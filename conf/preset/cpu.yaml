@@ -1,21 +1,25 @@
 # @package _global_
 defaults:
   - override /worldmodel: small   # hidden 256/256 instead of the paper's 800/500
-# The default on a 2-core CPU: about 2 hours for the agent. Gives up, against the
-# paper: batch 500 (20 tasks x 25 replicas) instead of 5000, hidden 128, and
-# 300 pre-training episodes instead of 1000 (the compute budget note: a paper-sized
-# episode costs ~20 s here).
+# The default on a 2-core CPU. Gives up, against the paper: batch 200 (20 tasks x 10
+# replicas) instead of 5000 and hidden 128 (the compute budget note: a paper-sized episode
+# costs ~20 s here). A small batch buys many updates: ~1 s an episode, and the starting
+# skills are learnt within the paper's 1000 pre-training episodes at lr 3e-3 (session 5,
+# docs/results.md). Until session 5 this preset was batch 500, lr 1e-3, 300 pre-training
+# episodes: the shipped session-1 agent was trained so, with the advantage bug.
 agent:
   net:
     hidden_size: 128
+  optim:
+    lr: 3.0e-3
 curriculum:
   n_tasks: 20
-  replicas: 25
-  pretrain_episodes: 300
+  replicas: 10
+  pretrain_episodes: 1000
   generate_every: 10
 train:
-  episodes: 3000
-  eval_every: 100
+  episodes: 6000
+  eval_every: 250
   eval_envs: 1000
   checkpoint_every: 50
   log_every: 10
