@@ -8,6 +8,7 @@ and isolates the skills from thinking.
 
     python scripts/skill_probe.py --episodes 400 thinking=none agent.optim.lr=3e-3
     python scripts/skill_probe.py --agent checkpoints/cpu/agent.pt thinking=simulator  # no training
+    python scripts/skill_probe.py --task kill_cows --episodes 300 thinking=none  # one task only
 """
 
 import argparse
@@ -20,6 +21,7 @@ from hydra import compose, initialize_config_dir
 
 import obelisk.schema  # noqa: F401  registers the config schema
 from obelisk.agent.checkpoint import load_agent
+from obelisk.curriculum import tile
 from obelisk.evaluate import evaluate
 from obelisk.tasks.library import starting_tasks
 from obelisk.train.agent import AgentTrainer
@@ -33,6 +35,7 @@ def main() -> None:
     parser.add_argument("--envs", type=int, default=500)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--agent", default=None, help="evaluate this agent checkpoint instead of training")
+    parser.add_argument("--task", default=None, help="pre-train on this starting task only (tiled)")
     parser.add_argument("--out", default="/tmp/skill_probe", help="run directory (checkpoint, agent)")
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
@@ -42,6 +45,12 @@ def main() -> None:
                                            f"curriculum.pretrain_episodes={args.episodes}", *args.overrides])
     os.makedirs(args.out, exist_ok=True)
     trainer = AgentTrainer(cfg, os.path.join(args.out, "agent_training.pt"))
+    tasks = starting_tasks()
+    if args.task:
+        tasks = [task for task in tasks if task.name == args.task]
+        if not tasks:
+            raise SystemExit(f"--task {args.task!r}: not a starting task ({[t.name for t in starting_tasks()]})")
+        trainer.pool.set_tasks(tile(tasks, trainer.pool.n_tasks))
     start = time.time()
     if args.agent:
         trainer.agent, _ = load_agent(args.agent, *_specs())
@@ -55,7 +64,7 @@ def main() -> None:
     train_s = time.time() - start
     thinking = dict(cfg.thinking, mode=cfg.thinking.train_mode, rewards={}, blank=False)
     rewards = {task.name: round(evaluate(trainer.agent, trainer.env_cfg, thinking, args.envs, seed=1,
-                                         task=task)["trial_reward"][-1], 3) for task in starting_tasks()}
+                                         task=task)["trial_reward"][-1], 3) for task in tasks}
     print("| task | last-trial reward |\n|---|---|")
     for name, reward in rewards.items():
         print(f"| {name} | {reward:.3f} |")
@@ -63,7 +72,7 @@ def main() -> None:
     print(f"| mean | {mean:.3f} |")
     print(json.dumps({"episodes": 0 if args.agent else args.episodes, "train_s": round(train_s, 1),
                       "s_per_episode": round(train_s / max(args.episodes, 1), 3) if not args.agent else None,
-                      "mean": round(mean, 3), "rewards": rewards, "overrides": args.overrides}))
+                      "mean": round(mean, 3), "rewards": rewards, "task": args.task, "overrides": args.overrides}))
 
 
 def _trials(cfg) -> int:
