@@ -235,6 +235,14 @@ def test_the_skill_probe_trains_then_scores_the_ten_starting_tasks(tmp_path):
     assert result["episodes"] == 2 and len(result["rewards"]) == 10
     assert result["rewards"]["dig_to_cows"] >= 0 and result["rewards"]["kill_zombies"] <= 0
     assert os.path.exists(tmp_path / "agent_training.pt")
+    one = subprocess.run([sys.executable, "scripts/skill_probe.py", "--episodes", "1", "--envs", "20",
+                          "--threads", "1", "--out", str(tmp_path / "one"), "--task", "kill_cows",
+                          "preset=smoke", "thinking=none"],
+                         cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
+    assert list(json.loads(one.strip().splitlines()[-1])["rewards"]) == ["kill_cows"]
+    bad = subprocess.run([sys.executable, "scripts/skill_probe.py", "--task", "dig_to_angels"],
+                         cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert bad.returncode != 0 and "not a starting task" in bad.stderr.splitlines()[-1]
 
 
 def test_the_reward_prediction_head_learns_from_imagined_rewards_and_resumes(smoke_cfg, tmp_path):
