@@ -40,7 +40,6 @@ class NetConfig:
     hidden_size: int = MISSING
     egocentric_radius: int = 0
     forget_bias: Optional[float] = None
-    torso_size: int = 0
 
 
 @dataclass

@@ -5,7 +5,6 @@ net:
   egocentric_radius: 0  # 0: the paper's flat input; r: re-centre the grid on the agent first, a window
                         # of 2r+1 (8 sees all from anywhere; obelisk/agent/egocentric.py)
   forget_bias: null     # null: PyTorch's LSTM init; a number: the forget gates' initial bias (3: sigmoid 0.95)
-  torso_size: 0         # 0: the LSTM reads the input (the paper); n: two ReLU layers of n units before it
 loss:
   entropy_coeff: 0.01
   critic_coeff: 0.5

@@ -22,7 +22,7 @@ from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModule, TensorDictSequential
 from torch import nn
 from torchrl.envs import Compose, EnvBase, InitTracker, TransformedEnv
-from torchrl.modules import MLP, LSTMModule, OneHotCategorical, ProbabilisticActor, ValueOperator
+from torchrl.modules import LSTMModule, OneHotCategorical, ProbabilisticActor, ValueOperator
 from torchrl.modules import set_recurrent_mode
 
 from obelisk.agent.egocentric import EgocentricView
@@ -43,7 +43,7 @@ class LSTMActorCritic(nn.Module):
 
     def __init__(self, observation_spec, action_spec, hidden_size: int = 128,
                  obs_key: str = "observation", egocentric_radius: int = 0,
-                 forget_bias: float | None = None, torso_size: int = 0):
+                 forget_bias: float | None = None):
         super().__init__()
         obs_size = observation_spec[obs_key].shape[-1]
         n_actions = action_spec.shape[-1]
@@ -54,13 +54,6 @@ class LSTMActorCritic(nn.Module):
             view = EgocentricView(egocentric_radius)
             self.view = TensorDictModule(view, in_keys=[obs_key], out_keys=["lstm_input"])
             obs_key, obs_size = "lstm_input", view.out_size
-        # Optional MLP torso (two ReLU layers) before the LSTM; 0: the paper's LSTM on the input.
-        self.torso, self.torso_size = None, torso_size
-        if torso_size:
-            mlp = MLP(in_features=obs_size, out_features=torso_size, num_cells=[torso_size],
-                      activation_class=nn.ReLU, activate_last_layer=True)
-            self.torso = TensorDictModule(mlp, in_keys=[obs_key], out_keys=["torso_output"])
-            obs_key, obs_size = "torso_output", torso_size
         self.lstm_input_size = obs_size
         self.lstm = LSTMModule(input_size=obs_size, hidden_size=hidden_size,
                                in_key=obs_key, out_key="embed")
@@ -71,8 +64,7 @@ class LSTMActorCritic(nn.Module):
         self.actor = ProbabilisticActor(head, in_keys=["logits"], spec=action_spec.clone(),
                                         distribution_class=OneHotCategorical, return_log_prob=True)
         self.critic = ValueOperator(nn.Linear(hidden_size, 1), in_keys=["embed"])
-        front = [module for module in (self.view, self.torso) if module is not None]
-        self.front = front
+        front = [self.view] if self.view is not None else []
         self.policy = TensorDictSequential(*front, self.lstm, self.actor)
 
     def wrap_env(self, env: EnvBase) -> TransformedEnv:
@@ -81,8 +73,8 @@ class LSTMActorCritic(nn.Module):
 
     def embed_episodes(self, rollout: TensorDictBase) -> TensorDictBase:
         """Re-run the LSTM over ``[B, T]`` episodes with gradients, then ``next_embed``."""
-        for module in self.front:
-            module(rollout)
+        if self.view is not None:
+            self.view(rollout)
         with set_recurrent_mode(True):
             self.lstm(rollout)
         return self.next_embed(rollout)
