@@ -140,7 +140,7 @@ class AgentTrainer:
         parameters detached, but the critic's input ``embed`` comes from the LSTM that the actor
         shares: the advantage then carries the LSTM's graph, and the policy loss
         ``-(log_prob * advantage)`` pushes the LSTM to change every state's value, a gradient
-        hundreds of times larger than the policy's own (``tests/test_train.py``).
+        thousands of times larger than the policy's own (``scripts/advantage_graph.py``).
         """
         with torch.no_grad():
             values = rollout.select("embed", ("next", "embed"), ("next", "reward"), ("next", "done"),
