@@ -52,19 +52,25 @@ class TaskPool:
             observations, so the score is the value of what was imagined. The trainer runs
             that extra episode; see ``docs/results.md`` for why (the agent acts differently
             while thinking, so the first trial is no estimate of pre-thinking performance).
+        keep_starting: the first ``keep_starting`` slots (the starting tasks, in order) are
+            never replaced. 0 (the paper, which keeps a starting task only while it scores
+            above the worst): every slot can go. Session 5 measured that at our scale the
+            generated tasks then crowd out the starting skills (``docs/results.md``).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
     def __init__(self, n_tasks: int = 100, replicas: int = 50, pretrain_episodes: int = 1000,
                  generate_every: int = 10, replace_fraction: float = 0.1,
                  withheld: Sequence[str] | None = DEFAULT_WITHHELD, baseline: str = "first_trial",
-                 seed: int = 0):
+                 keep_starting: int = 0, seed: int = 0):
         if baseline not in BASELINES:
             raise ValueError(f"curriculum.baseline={baseline!r} is unknown; choose from {', '.join(BASELINES)}")
         if n_tasks < 1 or replicas < 1 or generate_every < 1 or not 0 <= replace_fraction <= 1:
             raise ValueError(f"bad curriculum settings: n_tasks={n_tasks}, replicas={replicas}, "
                              f"generate_every={generate_every}, replace_fraction={replace_fraction}")
-        self.n_tasks, self.replicas = n_tasks, replicas
+        if not 0 <= keep_starting <= n_tasks:
+            raise ValueError(f"curriculum.keep_starting={keep_starting} must be between 0 and n_tasks={n_tasks}")
+        self.n_tasks, self.replicas, self.keep_starting = n_tasks, replicas, keep_starting
         self.pretrain_episodes, self.generate_every = pretrain_episodes, generate_every
         self.replace_fraction, self.baseline = replace_fraction, baseline
         self.withheld = tuple(str(name) for name in (withheld or ()))  # hydra gives a ListConfig
@@ -152,7 +158,7 @@ class TaskPool:
         ``candidate_scores`` the candidates, each from its own batch. ``round(fraction *
         n_tasks)`` tasks go (at most ``len(candidates)``); the newcomers take their slots,
         so the other tasks keep their index. Ties go to the lower index; NaN scores sort
-        above all. Returns the replaced slots and logs the event in ``history``.
+        above all; the ``keep_starting`` first slots are never replaced. Returns the replaced slots and logs the event in ``history``.
         """
         current = (self.scores if current_scores is None else current_scores).float()
         candidate_scores = candidate_scores.float()
@@ -161,8 +167,9 @@ class TaskPool:
                              f"got {tuple(current.shape)} and {tuple(candidate_scores.shape)}")
         check_not_withheld(candidates, self.withheld)
         fraction = self.replace_fraction if fraction is None else fraction
-        k = min(round(fraction * self.n_tasks), len(candidates))
-        worst = torch.argsort(current, stable=True)[:k].tolist()
+        k = min(round(fraction * self.n_tasks), len(candidates), self.n_tasks - self.keep_starting)
+        ranked = torch.argsort(current, stable=True).tolist()
+        worst = [slot for slot in ranked if slot >= self.keep_starting][:k]
         best = torch.argsort(candidate_scores, descending=True, stable=True)[:k].tolist()
         self.history.append({
             "episode": episode, "slots": worst,

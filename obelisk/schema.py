@@ -82,6 +82,7 @@ class CurriculumConfig:
     replace_fraction: float = MISSING
     withheld: List[str] = MISSING
     baseline: str = MISSING
+    keep_starting: int = 0
 
 
 @dataclass

@@ -184,3 +184,20 @@ def test_the_blank_baseline_scores_against_the_given_reference():
     assert blank.tolist() == [-1.0, 0.5]  # gains (0, 0) and (3, 1): (0 - 1) / 1, (2 - 1) / (1 + 1)
     with pytest.raises(ValueError, match="reference must be"):
         TaskPool.score(rewards, replicas=2, reference=torch.zeros(3))
+
+
+def test_keep_starting_never_replaces_the_first_slots_even_when_they_score_lowest():
+    pool = TaskPool(n_tasks=20, replicas=1, keep_starting=10)
+    before = list(pool.tasks)
+    current = torch.arange(20.0)  # slots 0 and 1 score lowest, but are kept
+    candidates = pool.generate()
+    slots = pool.replace(current, candidates, torch.arange(20.0), episode=1000)
+    assert slots == [10, 11]
+    assert pool.tasks[:10] == before[:10] and [t.name for t in pool.tasks[:10]] == [
+        t.name for t in starting_tasks()]
+    assert pool.tasks[10] is candidates[19] and pool.tasks[11] is candidates[18]
+
+
+def test_keep_starting_out_of_range_is_refused():
+    with pytest.raises(ValueError, match="keep_starting=21"):
+        TaskPool(n_tasks=20, replicas=1, keep_starting=21)

@@ -15,3 +15,4 @@ withheld: [zombie, angel, killer]  # never all together in a training task (the 
 # generation event for the candidates and one for the pool), so the score measures what the
 # imagined trials are worth; docs/results.md shows why first_trial misleads at our scale.
 baseline: first_trial
+keep_starting: 0       # first slots (the starting tasks) never replaced; 0 = the paper: all can go

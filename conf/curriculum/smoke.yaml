@@ -7,3 +7,4 @@ generate_every: 1
 replace_fraction: 0.2
 withheld: [zombie, angel, killer]
 baseline: first_trial
+keep_starting: 0       # first slots (the starting tasks) never replaced; 0 = the paper: all can go

@@ -17,6 +17,9 @@ curriculum:
   replicas: 10
   pretrain_episodes: 1000
   generate_every: 10
+  # Half the pool stays the starting tasks: without it the generated tasks undid the
+  # starting skills within 1500 episodes (session 5, docs/results.md).
+  keep_starting: 10
 train:
   episodes: 6000
   eval_every: 250
