@@ -8,6 +8,7 @@ replay of ``ThinkingEnv`` when the imagination is not the simulator.
 import torch
 
 from obelisk.env import GridWorldEnv
+from obelisk.outcomes import OUTCOMES, OutcomeRecorder
 from obelisk.tasks import Task, test_task
 from obelisk.tasks.task import load_pool_file, load_task_file
 from obelisk.thinking import make_thinking_env
@@ -30,7 +31,9 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
     ``task`` may be a list (a training pool): ``n_envs // len(task)`` copies of each.
 
     Returns ``{"thinking", "n_envs", "trial_reward": [...], "door_open": [...]}``;
-    ``door_open`` is None when the map has no room of angels behind a diggable door. Also
+    ``door_open`` is None when the map has no room of angels behind a diggable door; with one,
+    ``outcomes`` gives per trial the share of envs that spent the killer on each of
+    ``obelisk.outcomes.OUTCOMES`` and the zombies left. Also
     ``trial_reward_se`` (standard errors over the envs) and ``real_minus_first``: the mean and
     standard error over envs of (last-trial reward - first-trial reward), the thinking gain.
     """
@@ -46,8 +49,9 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
                             thinking_cfg["trial_steps"], thinking_cfg.get("rewards") or None,
                             thinking_cfg.get("blank", False), worldmodel,
                             decoy_shift=replicas if decoy else 0)
-    final = run_episode(agent, env, seed)
     has_door = bool(real.has_angel_door().all())
+    recorder = env.recorder = OutcomeRecorder() if has_door else None
+    final = run_episode(agent, env, seed)
     returns = final["trial_return"].double()
     gain = returns[:, -1] - returns[:, 0]
     return {
@@ -59,6 +63,7 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
                       if has_door else None),
         "trial_reward_se": [round(v, 4) for v in _standard_error(returns).tolist()],
         "real_minus_first": [round(float(gain.mean()), 4), round(float(_standard_error(gain)), 4)],
+        "outcomes": recorder.summary() if recorder is not None else None,
     }
 
 
@@ -95,7 +100,21 @@ def results_table(results: list[dict]) -> str:
             ["n/a" if v is None else f"{v:.3f}" for v in doors] + \
             ["{:+.2f} ± {:.2f}".format(*r["real_minus_first"]) if "real_minus_first" in r else "n/a"]
         rows.append("| " + " | ".join(cells) + " |")
-    return "\n".join(rows) + "\n"
+    return "\n".join(rows) + "\n" + outcomes_table(results)
+
+
+def outcomes_table(results: list[dict]) -> str:
+    """Where the killer went, one row per imagination and trial (empty without an angels' door)."""
+    rows = [r for r in results if r.get("outcomes")]
+    if not rows:
+        return ""
+    head = ["thinking", "trial"] + list(OUTCOMES) + ["zombies left"]
+    lines = ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        for k, left in enumerate(r["outcomes"]["zombies_left"]):
+            shares = [f"{r['outcomes'][name][k]:.3f}" for name in OUTCOMES]
+            lines.append("| " + " | ".join([r["thinking"], str(k + 1)] + shares + [f"{left:.2f}"]) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def eval_tasks(cfg) -> Task | list[Task] | None:

@@ -159,7 +159,7 @@ class ThinkingEnv(EnvBase):
         self._returns[:, trial] += true_reward.view(-1)
         self._door_open[:, trial] = self._door_state(truth)
         if self.recorder is not None:  # the viewer: what was seen and what was true, before any reset
-            self.recorder.step(trial, nxt["binary_obs"], truth.world.grid, perceived, true_reward)
+            self.recorder.step(trial, nxt["binary_obs"], truth.world, perceived, true_reward)
         self._t += 1
         if self._t < self.total_steps and self._t % self.trial_steps == 0:
             nxt = self._start_imagined_trial() if self.thinking() else self._real_start

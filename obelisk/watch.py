@@ -40,9 +40,9 @@ class TrialRecorder:
         self.reward_seen = [0.0] * env.n_trials
         self.reward_true = [0.0] * env.n_trials
 
-    def step(self, trial, seen_obs, true_grid, perceived, true_reward):
+    def step(self, trial, seen_obs, true_world, perceived, true_reward):
         self.seen[trial].append(grid_from_binary(seen_obs[0]))
-        self.true[trial].append(true_grid[0].clone())
+        self.true[trial].append(true_world.grid[0].clone())
         self.reward_seen[trial] += float(perceived[0])
         self.reward_true[trial] += float(true_reward[0])
 

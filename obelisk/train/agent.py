@@ -178,6 +178,8 @@ class AgentTrainer:
                           device=self.device)
         metrics = {f"eval/trial{k + 1}_reward": v for k, v in enumerate(result["trial_reward"])}
         metrics.update({f"eval/trial{k + 1}_door_open": v for k, v in enumerate(result["door_open"])})
+        for name, shares in (result["outcomes"] or {}).items():  # where the killer went
+            metrics.update({f"eval/trial{k + 1}_{name}": v for k, v in enumerate(shares)})
         if th["n_thinking_trials"] and th["mode"] != "none":  # what the imagined trials are worth
             blank = evaluate(self.agent, self.env_cfg, dict(th, blank=True), self.cfg.train.eval_envs,
                              seed=seed, device=self.device)
