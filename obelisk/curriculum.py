@@ -158,7 +158,8 @@ class TaskPool:
         ``candidate_scores`` the candidates, each from its own batch. ``round(fraction *
         n_tasks)`` tasks go (at most ``len(candidates)``); the newcomers take their slots,
         so the other tasks keep their index. Ties go to the lower index; NaN scores sort
-        above all; the ``keep_starting`` first slots are never replaced. Returns the replaced slots and logs the event in ``history``.
+        above all; the first ``keep_starting`` slots are never replaced. Returns the replaced
+        slots and logs the event in ``history``.
         """
         current = (self.scores if current_scores is None else current_scores).float()
         candidate_scores = candidate_scores.float()

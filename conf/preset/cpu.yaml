@@ -3,7 +3,8 @@ defaults:
   - override /worldmodel: small   # hidden 256/256 instead of the paper's 800/500
 # The default on a 2-core CPU. Gives up, against the paper: batch 200 (20 tasks x 10
 # replicas) instead of 5000 and hidden 128 (the compute budget note: a paper-sized episode
-# costs ~20 s here). A small batch buys many updates: ~1 s an episode, and the starting
+# costs ~20 s here). A small batch buys many updates: 1.2 s an episode in session 5, 3.0 s on
+# session 6's slower machine of the same kind (same code and config), and the starting
 # skills are learnt within the paper's 1000 pre-training episodes at lr 3e-3 (session 5,
 # docs/results.md). Until session 5 this preset was batch 500, lr 1e-3, 300 pre-training
 # episodes: the shipped session-1 agent was trained so, with the advantage bug.
