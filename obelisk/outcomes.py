@@ -12,7 +12,7 @@ its shadow replay, as for the door) and ``summary`` gives each outcome's share p
 >>> env = GridWorldEnv([test_task()], replicas=2)
 >>> _ = env.reset()
 >>> outcomes = killer_outcomes(env.world, env.world, env.initial_state()["doors"])
->>> outcomes["untouched"].tolist(), outcomes["angel_door"].tolist()
+>>> outcomes["on_map"].tolist(), outcomes["angel_door"].tolist()
 ([True, True], [False, False])
 """
 
@@ -21,7 +21,7 @@ import torch
 from obelisk.env import cells as C
 from obelisk.env.rules import World
 
-OUTCOMES = ("angel_door", "other_door", "killed_zombie", "spent_elsewhere", "carried", "untouched")
+OUTCOMES = ("angel_door", "other_door", "killed_zombie", "spent_elsewhere", "carried", "on_map")
 
 
 def _count(grid: torch.Tensor, code: int) -> torch.Tensor:
@@ -35,19 +35,20 @@ def killer_outcomes(start: World, end: World, angel_door: torch.Tensor) -> dict[
     one of its start cells is no longer diggable; ``killed_zombie``: the killer is gone, no
     door is dug and fewer zombies are left than at the start (with the angels shut in, only
     the agent kills zombies); ``spent_elsewhere``: gone on something else (a cow, an angel,
-    a block); ``carried``: in the agent's hands; ``untouched``: still on the map.
+    a block); ``carried``: in the agent's hands; ``on_map``: on the map, never picked up or
+    dropped again on an empty cell.
     """
     dug = (start.grid == C.DIGGABLE) & (end.grid != C.DIGGABLE)
     angel = (dug & angel_door).flatten(1).any(1)
     other = (dug & ~angel_door).flatten(1).any(1) & ~angel
     no_door = ~angel & ~other
     carried = (end.carried == C.KILLER) & no_door
-    untouched = (end.grid == C.KILLER).flatten(1).any(1) & no_door & ~carried
-    kept = carried | untouched
+    on_map = (end.grid == C.KILLER).flatten(1).any(1) & no_door & ~carried
+    kept = carried | on_map
     fewer = _count(end.grid, C.ZOMBIE) < _count(start.grid, C.ZOMBIE)
     spent = no_door & ~kept
     return {"angel_door": angel, "other_door": other, "killed_zombie": spent & fewer,
-            "spent_elsewhere": spent & ~fewer, "carried": carried, "untouched": untouched}
+            "spent_elsewhere": spent & ~fewer, "carried": carried, "on_map": on_map}
 
 
 class OutcomeRecorder:

@@ -24,7 +24,7 @@ def test_each_use_of_the_killer_is_exactly_one_outcome():
     grid[1][COW_DOOR] = C.ANGEL  # on the cow door (a mob may walk in afterwards: still dug)
     grid[2][ZOMBIE] = C.EMPTY  # on a zombie
     grid[3][COW] = C.EMPTY  # on the cow
-    grid[4][KILLER], carried[4] = C.AGENT, C.KILLER  # carried; env 5 has not touched it
+    grid[4][KILLER], carried[4] = C.AGENT, C.KILLER  # carried; env 5 left it on the map
     outcomes = killer_outcomes(start, World(grid, carried, start.regrow), env.initial_state()["doors"])
     table = torch.stack([outcomes[name] for name in OUTCOMES], 1)
     assert torch.equal(table, torch.eye(len(OUTCOMES), dtype=torch.bool))
