@@ -1,8 +1,8 @@
 """A task is an initial configuration of the 9x9 world, written as ASCII.
 
 >>> task = Task.from_ascii(TEST_TASK_ASCII)
->>> task.to_ascii().splitlines()[4]
-'.Z..@..Z.'
+>>> task.to_ascii().splitlines()[2]
+'###D#D###'
 >>> sorted(task.elements())
 ['agent', 'angel', 'cow', 'diggable', 'killer', 'stone', 'zombie']
 """
@@ -20,16 +20,19 @@ SYMBOL_OF = {code: symbol for symbol, code in SYMBOLS.items()}
 
 # The paper's test task: free the angels (top left) by digging their door with
 # the one killer, so that they kill the four zombies. The cow room is a distractor.
+# The rooms share a wall: the first map (sessions 1-6, docs/tasks/test_v1.txt) had a
+# dead-end corridor between them where hiding or killing one zombie beat digging the
+# door (scripts/test_task_strategies.py, docs/results.md, session 7).
 TEST_TASK_ASCII = """\
-AAA#.#.C.
-A..#.#...
-#D##.##D#
+AAAA#..C.
+AAAA#....
+###D#D###
 .........
-.Z..@..Z.
+....@....
 ....X....
-.........
 .Z.....Z.
 .........
+.Z.....Z.
 """
 
 
