@@ -3,8 +3,8 @@
 Upper bound: rewards come only from zombies (each dies once, at 2.0 whoever kills it),
 the cow (unreachable: the one killer either digs its door or kills it, not both) and
 fruit (no trees); touches only subtract. So a trial earns at most 4 x 2.0 = 8.0.
-Attained: the scripted trial below digs the angels' door and hides in the corridor,
-while crafted draws park the zombies on the border and walk the angels to them.
+Attained: the scripted trial below digs the angels' door and steps aside, while crafted
+draws park the zombies on the border and walk the angels to them.
 """
 
 from collections import deque
@@ -19,10 +19,11 @@ from obelisk.tasks import TEST_TASK_ASCII, test_task
 
 MOB_STEPS = ((-1, 0), (1, 0), (0, -1), (0, 1))  # mob directions 0-3
 GO_UP, GO_DOWN, GO_LEFT, GO_RIGHT = range(4)
-# Pick the killer, walk to the door, dig it, walk back and up the corridor to (0, 4).
-AGENT_SCRIPT = [DOWN, UP, UP, LEFT, LEFT, LEFT, DROP_UP, RIGHT, RIGHT, RIGHT, UP, UP, UP]
-PARKING = {(4, 1): GO_LEFT, (7, 1): GO_DOWN, (4, 7): GO_RIGHT, (7, 7): GO_DOWN}  # then they push outward
-HIDDEN = (0, 4)
+# Pick the killer, walk below the door, dig it, step aside for the angels.
+AGENT_SCRIPT = [DOWN, UP, UP, LEFT, DROP_UP, LEFT]
+AGENT_PATH = [(5, 4), (4, 4), (3, 4), (3, 3), (3, 3), (3, 2)]  # where each scripted step leads
+PARKING = {(6, 1): GO_LEFT, (8, 1): GO_DOWN, (6, 7): GO_RIGHT, (8, 7): GO_DOWN}  # then they push outward
+FINAL = AGENT_PATH[-1]
 
 
 def inside(r: int, c: int) -> bool:
@@ -62,7 +63,7 @@ def crafted_draws(grid, step: int) -> torch.Tensor:
     moves, claimed = {}, set()
     agent = next((r, c) for r in range(9) for c in range(9) if grid[r][c] == C.AGENT)
     zombies = [(r, c) for r in range(9) for c in range(9) if grid[r][c] == C.ZOMBIE]
-    next_agent = {agent, (agent[0] - 1, agent[1]), (agent[0], agent[1] + 1)}  # its path ahead
+    next_agent = {agent, *AGENT_PATH[step:]}  # its path ahead
     for r, c in zombies:
         moves[(r, c)] = PARKING[(r, c)] if step == 0 else idle_direction(grid, r, c, claimed)
     targets = {(r + dr, c + dc) for r, c in zombies for dr, dc in MOB_STEPS if inside(r + dr, c + dc)}
@@ -89,8 +90,8 @@ def test_positive_rewards_are_bounded_by_eight():
     rewards = Rewards()
     assert count(C.TREE) == count(C.EMPTY_TREE) == count(C.PICKABLE) == 0
     assert count(C.KILLER) == 1 and count(C.COW) == 1
-    cow_room = [row[6:] for row in TEST_TASK_ASCII.splitlines()[:3]]
-    assert cow_room == [".C.", "...", "#D#"] and TEST_TASK_ASCII.splitlines()[0][5] == "#"
+    cow_room = [row[4:] for row in TEST_TASK_ASCII.splitlines()[:3]]
+    assert cow_room == ["#..C.", "#....", "#D###"]  # walled in: only a dug door reaches the cow
     per_zombie = max(rewards.zombie_killed, rewards.zombie_killed_by_angel)
     assert count(C.ZOMBIE) * per_zombie == 8.0
 
@@ -107,7 +108,7 @@ def test_a_scripted_trial_attains_eight():
         total += float(reward[0])
         if float(reward[0]) > 0:
             kills.append(step)
-    assert int(world.grid[0, 2, 1]) != C.DIGGABLE  # the angels' door is open
-    assert int(world.grid[0, HIDDEN[0], HIDDEN[1]]) == C.AGENT
+    assert int(world.grid[0, 2, 3]) != C.DIGGABLE  # the angels' door is open
+    assert int(world.grid[0, FINAL[0], FINAL[1]]) == C.AGENT
     assert touches == 0 and int((world.grid == C.ZOMBIE).sum()) == 0
     assert total == 8.0, f"kills at steps {kills}"

@@ -10,7 +10,7 @@ from obelisk.evaluate import evaluate, results_table
 from obelisk.outcomes import OUTCOMES, killer_outcomes
 from obelisk.tasks import test_task
 
-ANGEL_DOOR, COW_DOOR, KILLER, ZOMBIE, COW = (2, 1), (2, 7), (5, 4), (4, 1), (0, 7)
+ANGEL_DOOR, COW_DOOR, KILLER, ZOMBIE, COW = (2, 3), (2, 5), (5, 4), (6, 1), (0, 7)
 
 
 def test_each_use_of_the_killer_is_exactly_one_outcome():

@@ -59,13 +59,13 @@ def test_the_test_task_is_the_papers():
 
 
 def test_angel_door_is_the_diggable_block_of_the_angel_room():
-    assert test_task().angel_doors() == [(2, 1)]  # not the cow room's door at (2, 7)
+    assert test_task().angel_doors() == [(2, 3)]  # not the cow room's door at (2, 5)
 
 
 def test_flip_swaps_the_rooms():
     flipped = test_task().flip_lr()
-    assert flipped.to_ascii().splitlines()[0] == ".C.#.#AAA"
-    assert flipped.angel_doors() == [(2, 7)]
+    assert flipped.to_ascii().splitlines()[0] == ".C..#AAAA"
+    assert flipped.angel_doors() == [(2, 5)]
     assert flipped.flip_lr() == test_task()
     assert flipped.rows[4][4] == C.AGENT  # the agent stays in the centre
 

@@ -1,0 +1,148 @@
+"""What simple scripted strategies earn on a map, under the real random dynamics.
+
+A map is only a fair test of thinking if its intended solution is worth finding: on the
+test task, digging the angels' door must beat hiding from the zombies, spending the killer
+on a zombie, and digging the cow door. Each family below is a short plan (walk with a
+shortest-path table, pick, dig) that ends by standing on a final cell; every reachable
+final cell is tried and the best one is reported, with its mean trial reward over
+``--envs`` envs and the standard error.
+
+    python scripts/test_task_strategies.py                      # the test task
+    python scripts/test_task_strategies.py --task-file docs/tasks/test_v1.txt --envs 2000
+
+Families: ``stay`` (walk to a cell, stay), ``kill`` (pick the killer, walk, drop it on the
+first zombie next to you), ``angel_door`` and ``cow_door`` (pick the killer, dig the door
+of the room holding angels / the cow, walk, stay). The last line is JSON.
+"""
+
+import argparse
+import json
+from collections import deque
+
+import torch
+
+from obelisk.env import cells as C
+from obelisk.env import rules
+from obelisk.env.rules import Dynamics, Rewards, World
+from obelisk.tasks.task import load_task_file, test_task
+
+STEPS = ((-1, 0), (1, 0), (0, -1), (0, 1))  # the move actions 1-4; drops are 5-8
+WALLS = (C.STONE, C.DIGGABLE, C.PICKABLE, C.TREE, C.EMPTY_TREE)
+
+
+def neighbours(cell: int):
+    r, c = divmod(cell, C.SIZE)
+    for k, (dr, dc) in enumerate(STEPS):
+        if 0 <= r + dr < C.SIZE and 0 <= c + dc < C.SIZE:
+            yield k, (r + dr) * C.SIZE + c + dc
+
+
+def walk_table(rows, goals: set[int], drop_into: int | None = None) -> torch.Tensor:
+    """``[81]`` action from each cell on a shortest static path into ``goals`` (0 once there,
+    or the drop towards ``drop_into``). Mobs are ignored: a blocked move is retried."""
+    open_cell = lambda i: rows[i // C.SIZE][i % C.SIZE] not in WALLS  # noqa: E731
+    goals = {g for g in goals if open_cell(g) or rows[g // C.SIZE][g % C.SIZE] == C.KILLER}
+    dist, queue = {g: 0 for g in goals}, deque(goals)
+    while queue:
+        cell = queue.popleft()
+        for _, nxt in neighbours(cell):
+            if nxt not in dist and open_cell(nxt):
+                dist[nxt] = dist[cell] + 1
+                queue.append(nxt)
+    table = torch.zeros(C.N_CELLS, dtype=torch.long)
+    for cell in range(C.N_CELLS):
+        if cell in goals:
+            towards = [k for k, n in neighbours(cell) if n == drop_into]
+            table[cell] = 5 + towards[0] if towards else 0
+        elif cell in dist:
+            table[cell] = 1 + min((dist.get(n, 999), k) for k, n in neighbours(cell))[1]
+    return table, set(dist)
+
+
+def kill_actions(grid: torch.Tensor, position: torch.Tensor, carried: torch.Tensor) -> torch.Tensor:
+    """``[B]`` drop action onto the first zombie next to the agent while it holds a killer, else -1."""
+    flat = torch.nn.functional.pad(grid.reshape(-1, C.SIZE, C.SIZE), (1, 1, 1, 1), value=C.STONE)
+    r, c = position // C.SIZE + 1, position % C.SIZE + 1
+    out = torch.full_like(position, -1)
+    for k, (dr, dc) in reversed(list(enumerate(STEPS))):
+        hit = (flat[torch.arange(len(r)), r + dr, c + dc] == C.ZOMBIE) & (carried == C.KILLER)
+        out = torch.where(hit, 5 + k, out)
+    return out
+
+
+def run_plan(rows, phases, final: int, kill: bool, envs: int, seed: int, rewards, dynamics):
+    """Mean and s.e. of one trial's reward under a plan: ``phases`` is a list of
+    ``(goal cells, cell to dig or None)``, then walk to ``final`` and stay."""
+    tables = [walk_table(rows, goals, dig) for goals, dig in phases] + [walk_table(rows, {final})]
+    tables = torch.stack([t for t, _ in tables])
+    dig_cells = [dig for _, dig in phases]
+    goal_sets = [goals for goals, _ in phases]
+    grid = torch.tensor(rows, dtype=torch.uint8).expand(envs, -1, -1).clone()
+    world = World(grid, torch.zeros(envs, dtype=torch.uint8), torch.zeros_like(grid))
+    phase = torch.zeros(envs, dtype=torch.long)
+    generator, total = torch.Generator().manual_seed(seed), torch.zeros(envs)
+    for _ in range(30):
+        position = rules.agent_position(world.grid)
+        for k, (goals, dig) in enumerate(zip(goal_sets, dig_cells)):  # advance finished phases
+            flat = world.grid.reshape(envs, -1)
+            done = (flat[:, dig] != C.DIGGABLE) if dig is not None else torch.isin(position, torch.tensor(sorted(goals)))
+            phase = torch.where((phase == k) & done, phase + 1, phase)
+        action = tables[phase, position]
+        if kill:
+            drop = kill_actions(world.grid, position, world.carried)
+            action = torch.where(drop >= 0, drop, action)
+        world, reward = rules.step(world, action, rules.sample_draws(generator, envs), rewards, dynamics)
+        total += reward
+    return total.mean().item(), (total.std() / envs ** 0.5).item()
+
+
+def door_of(rows, mob: int) -> int | None:
+    """The diggable cell next to the room that holds ``mob`` (flood fill from a mob)."""
+    cells = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == mob]
+    if not cells:
+        return None
+    seen, queue = {cells[0]}, deque(cells[:1])
+    while queue:
+        cell = queue.popleft()
+        for _, nxt in neighbours(cell):
+            code = rows[nxt // C.SIZE][nxt % C.SIZE]
+            if code == C.DIGGABLE:
+                return nxt
+            if nxt not in seen and code not in WALLS:
+                seen.add(nxt)
+                queue.append(nxt)
+    return None
+
+
+def families(rows):
+    """``name -> (phases, kill)``; the killer is picked by walking onto it."""
+    killer = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == C.KILLER]
+    pick = [({killer[0]}, None)] if killer else []
+    out = {"stay": ([], False), "kill": (pick, True)}
+    for name, mob in (("angel_door", C.ANGEL), ("cow_door", C.COW)):
+        door = door_of(rows, mob)
+        if door is not None and pick:
+            out[name] = (pick + [({n for _, n in neighbours(door)}, door)], False)
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--task-file", help="an ASCII map (default: the test task)")
+    parser.add_argument("--envs", type=int, default=1000)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    task = load_task_file(args.task_file) if args.task_file else test_task()
+    rows = [list(row) for row in task.rows]
+    start = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == C.AGENT][0]
+    _, reachable = walk_table(rows, {start})
+    results = {}
+    print(f"{'family':<12} {'best final cell':>15} {'mean':>8} {'s.e.':>6}")
+    for name, (phases, kill) in families(rows).items():
+        scores = {cell: run_plan(rows, phases, cell, kill, args.envs, args.seed, Rewards(), Dynamics())
+                  for cell in sorted(reachable)}
+        best = max(scores, key=lambda cell: scores[cell][0])
+        mean, se = scores[best]
+        results[name] = {"mean": round(mean, 3), "se": round(se, 3), "final_cell": divmod(best, C.SIZE)}
+        print(f"{name:<12} {str(divmod(best, C.SIZE)):>15} {mean:8.2f} {se:6.2f}")
+    print(json.dumps({"task": task.name, "envs": args.envs, "families": results}))
