@@ -127,7 +127,7 @@ def test_random_flip_flips_about_half():
     share = maps.count(flipped) / 400
     assert 0.4 < share < 0.6
     doors = env._doors.flatten(1).nonzero()[:, 1] % C.SIZE  # each env's angel door column
-    assert torch.equal(doors == 7, torch.tensor([m == flipped for m in maps]))
+    assert torch.equal(doors == 5, torch.tensor([m == flipped for m in maps]))  # (2, 3) flips to (2, 5)
 
 
 def test_withheld_tasks_raise_naming_the_task():
