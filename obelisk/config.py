@@ -67,6 +67,10 @@ def _check_names(cfg: DictConfig) -> None:
         if name not in NAMES.values():
             raise ValueError(f"curriculum.withheld holds {name!r}, not an element; "
                              f"choose from {', '.join(sorted(NAMES.values()))}")
+    if cfg.curriculum.get("starting_tasks") is not None:
+        from obelisk.tasks.library import starting_tasks
+
+        starting_tasks(cfg.curriculum.starting_tasks)  # an unknown name fails now, one line
     for name in cfg.thinking.rewards:
         if name not in cfg.env.rewards:
             raise ValueError(f"thinking.rewards.{name} is not a reward; "

@@ -22,7 +22,7 @@ import torch
 
 from obelisk.env.gridworld import check_not_withheld
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
-from obelisk.tasks.library import starting_tasks
+from obelisk.tasks import library
 from obelisk.tasks.task import Task
 
 BASELINES = ("first_trial", "blank")
@@ -56,13 +56,15 @@ class TaskPool:
             never replaced. 0 (the paper, which keeps a starting task only while it scores
             above the worst): every slot can go. Session 5 measured that at our scale the
             generated tasks then crowd out the starting skills (``docs/results.md``).
+        starting_tasks: names of the pre-training tasks (``obelisk.tasks.library``); None: the
+            default 10. The pool tiles them, so the first ``len(starting_tasks)`` slots hold one each.
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
     def __init__(self, n_tasks: int = 100, replicas: int = 50, pretrain_episodes: int = 1000,
                  generate_every: int = 10, replace_fraction: float = 0.1,
                  withheld: Sequence[str] | None = DEFAULT_WITHHELD, baseline: str = "first_trial",
-                 keep_starting: int = 0, seed: int = 0):
+                 keep_starting: int = 0, starting_tasks: Sequence[str] | None = None, seed: int = 0):
         if baseline not in BASELINES:
             raise ValueError(f"curriculum.baseline={baseline!r} is unknown; choose from {', '.join(BASELINES)}")
         if n_tasks < 1 or replicas < 1 or generate_every < 1 or not 0 <= replace_fraction <= 1:
@@ -76,7 +78,7 @@ class TaskPool:
         self.withheld = tuple(str(name) for name in (withheld or ()))  # hydra gives a ListConfig
         self.rng = torch.Generator().manual_seed(int(seed))
         self.tasks: list[Task] = []
-        self.set_tasks(tile(starting_tasks(), n_tasks))
+        self.set_tasks(tile(library.starting_tasks(starting_tasks), n_tasks))
         self.scores = torch.full((n_tasks,), float("nan"))  # NaN: not scored yet
         self.generated = 0  # candidates drawn so far, for unique names
         self.history: list[dict] = []

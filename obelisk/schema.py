@@ -83,6 +83,7 @@ class CurriculumConfig:
     withheld: List[str] = MISSING
     baseline: str = MISSING
     keep_starting: int = 0
+    starting_tasks: Optional[List[str]] = None
 
 
 @dataclass

@@ -89,6 +89,8 @@ BAD = [  # (overrides, what the one-line message must say)
     (["agent.net.egocentric_radius=9"], "agent.net.egocentric_radius=9 must be in [0, 8]"),
     (["eval.modes=[simulator,decoy]"], "eval.modes holds 'decoy', which imagines another task of a pool; "
                                        "set eval.pool_file"),
+    (["curriculum.starting_tasks=[kill_cows,fly]"], "curriculum.starting_tasks: unknown or no task names "
+                                                     "['fly']"),
     (["curriculum.baseline=second_trial"], "curriculum.baseline='second_trial' is unknown; "
                                            "choose one of first_trial, blank"),
 ]

@@ -34,6 +34,14 @@ def test_starting_tasks_show_each_withheld_element_and_each_pair():
             assert any({a, b} <= e for e in elements), (a, b)
 
 
+def test_starting_tasks_can_be_chosen_by_name_and_unknown_names_are_refused():
+    pool = TaskPool(n_tasks=4, replicas=1, starting_tasks=["free_the_angels", "kill_cows"])
+    assert [t.name for t in pool.tasks] == ["free_the_angels", "kill_cows"] * 2
+    assert not pool.tasks[0].contains_all(DEFAULT_WITHHELD) and pool.tasks[0].angel_doors() == []
+    with pytest.raises(ValueError, match="unknown or no task names \\['fly'\\]; known: pick_and_drop"):
+        TaskPool(n_tasks=4, replicas=1, starting_tasks=["fly"])
+
+
 def test_the_test_task_is_refused_in_training_mode():
     with pytest.raises(WithheldTaskError):
         GridWorldEnv([test_task()], withheld=DEFAULT_WITHHELD)

@@ -16,3 +16,4 @@ withheld: [zombie, angel, killer]  # never all together in a training task (the 
 # imagined trials are worth; docs/results.md shows why first_trial misleads at our scale.
 baseline: first_trial
 keep_starting: 0       # first slots (the starting tasks) never replaced; 0 = the paper: all can go
+starting_tasks: null   # names from obelisk/tasks/library.py, tiled into the pool; null: the default 10

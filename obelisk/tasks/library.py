@@ -1,4 +1,4 @@
-"""The 10 hand-defined starting tasks of pre-training, each teaching one skill.
+"""The hand-defined starting tasks of pre-training, each teaching one skill.
 
 The paper pre-trains for 1000 episodes on "10 hand-defined starting tasks, which
 are expected to equip the agent with certain basic skills (picking and dropping
@@ -7,11 +7,19 @@ every pair that the test task combines (zombie-angel, zombie-killer,
 angel-killer, killer-diggable) but never zombie + angel + killer together, and no
 angel room at all: freeing angels is what the agent must find by thinking.
 
+``curriculum.starting_tasks`` picks the set by name from ``STARTING_TASKS_ASCII``.
+One task there is not in the default set: ``free_the_angels`` (session 7), a room of
+angels behind a pickable door with zombies outside. It is allowed (no killer), but it
+shows the test task's idea, freeing angels to kill zombies, with another way to open
+the door.
+
 >>> tasks = starting_tasks()
 >>> len(tasks), tasks[0].name
 (10, 'pick_and_drop')
 >>> any(t.contains_all(("zombie", "angel", "killer")) for t in tasks)
 False
+>>> [t.name for t in starting_tasks(["free_the_angels", "kill_cows"])]
+['free_the_angels', 'kill_cows']
 """
 
 from obelisk.tasks.task import Task
@@ -122,6 +130,19 @@ STARTING_TASKS_ASCII = {
         .........
         Z........
     """,
+    # Pick the door of the angels' room (no killer here) so that they come out and kill
+    # the zombies (+2 each): a scripted opener scores -4.7 a trial, staying put -19.4.
+    "free_the_angels": """
+        .Z....###
+        ......#AA
+        ......PAA
+        ....@.#AA
+        ......###
+        .Z.......
+        .........
+        .........
+        ...Z.....
+    """,
     # Killers are scarce: spend them on cows (+1), not on angels (nothing).
     "cows_not_angels": """
         A.......C
@@ -149,6 +170,16 @@ STARTING_TASKS_ASCII = {
 }
 
 
-def starting_tasks() -> list[Task]:
-    """The 10 starting tasks, in a fixed order."""
-    return [Task.from_ascii(text, name=name) for name, text in STARTING_TASKS_ASCII.items()]
+DEFAULT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_to_trees", "dig_to_cows",
+                    "fruit_trees", "angels_kill_zombies", "avoid_zombies", "cows_not_angels",
+                    "dig_or_kill")
+
+
+def starting_tasks(names=None) -> list[Task]:
+    """The starting tasks named (default: the 10 of ``DEFAULT_STARTING``), in that order."""
+    names = DEFAULT_STARTING if names is None else tuple(str(name) for name in names)
+    unknown = [name for name in names if name not in STARTING_TASKS_ASCII]
+    if unknown or not names:
+        raise ValueError(f"curriculum.starting_tasks: unknown or no task names {unknown}; "
+                         f"known: {', '.join(STARTING_TASKS_ASCII)}")
+    return [Task.from_ascii(STARTING_TASKS_ASCII[name], name=name) for name in names]
