@@ -45,11 +45,12 @@ def main() -> None:
                                            f"curriculum.pretrain_episodes={args.episodes}", *args.overrides])
     os.makedirs(args.out, exist_ok=True)
     trainer = AgentTrainer(cfg, os.path.join(args.out, "agent_training.pt"))
-    tasks = starting_tasks()
+    tasks = starting_tasks(cfg.curriculum.starting_tasks)
     if args.task:
-        tasks = [task for task in tasks if task.name == args.task]
-        if not tasks:
-            raise SystemExit(f"--task {args.task!r}: not a starting task ({[t.name for t in starting_tasks()]})")
+        try:
+            tasks = starting_tasks([args.task])
+        except ValueError as err:
+            raise SystemExit(f"--task {args.task!r}: {err}") from None
         trainer.pool.set_tasks(tile(tasks, trainer.pool.n_tasks))
     start = time.time()
     if args.agent:
