@@ -3,6 +3,7 @@
 from pathlib import Path
 
 from obelisk.env.rules import Dynamics, Rewards
+from obelisk.tasks.library import starting_tasks
 from obelisk.tasks.strategies import door_of, families, run_plan
 from obelisk.tasks.task import load_task_file, test_task
 from obelisk.env import cells as C
@@ -32,3 +33,9 @@ def test_on_the_first_map_killing_from_the_corridor_beat_the_door():
     # Why the test task was redrawn in session 7 (docs/tasks/test_v1.txt).
     rows = load_task_file(str(Path(__file__).parents[1] / "docs/tasks/test_v1.txt")).rows
     assert mean_reward(rows, "kill", (2, 4)) > mean_reward(rows, "angel_door", (3, 0)) + 2.0
+
+
+def test_on_free_the_angels_picking_their_door_beats_staying():
+    rows = starting_tasks(["free_the_angels"])[0].rows
+    assert set(families(rows)) == {"stay", "angel_door"}  # no killer: the door is picked
+    assert mean_reward(rows, "angel_door", (0, 5)) > mean_reward(rows, "stay", (5, 8)) + 8.0

@@ -131,7 +131,8 @@ STARTING_TASKS_ASCII = {
         Z........
     """,
     # Pick the door of the angels' room (no killer here) so that they come out and kill
-    # the zombies (+2 each): a scripted opener scores -4.7 a trial, staying put -19.4.
+    # the zombies (+2 each). Scripted plans: opening scores -4.78 a trial, staying put at
+    # best -19.72 (python scripts/test_task_strategies.py --task free_the_angels --seed 1).
     "free_the_angels": """
         .Z....###
         ......#AA

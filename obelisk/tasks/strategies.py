@@ -11,8 +11,9 @@ final cell is tried and the best one is reported, with its mean trial reward ove
     python scripts/test_task_strategies.py --task-file docs/tasks/test_v1.txt --envs 2000
 
 Families: ``stay`` (walk to a cell, stay), ``kill`` (pick the killer, walk, drop it on the
-first zombie next to you), ``angel_door`` and ``cow_door`` (pick the killer, dig the door
-of the room holding angels / the cow, walk, stay). The last line is JSON.
+first zombie next to you), ``angel_door`` and ``cow_door`` (open the door of the room
+holding angels / a cow: dig it with the killer, or pick it if it is pickable; walk, stay).
+The last line is JSON.
 """
 
 import argparse
@@ -24,6 +25,7 @@ import torch
 from obelisk.env import cells as C
 from obelisk.env import rules
 from obelisk.env.rules import Dynamics, Rewards, World
+from obelisk.tasks.library import starting_tasks
 from obelisk.tasks.task import load_task_file, test_task
 
 STEPS = ((-1, 0), (1, 0), (0, -1), (0, 1))  # the move actions 1-4; drops are 5-8
@@ -41,7 +43,7 @@ def walk_table(rows, goals: set[int], drop_into: int | None = None) -> torch.Ten
     """``[81]`` action from each cell on a shortest static path into ``goals`` (0 once there,
     or the drop towards ``drop_into``). Mobs are ignored: a blocked move is retried."""
     open_cell = lambda i: rows[i // C.SIZE][i % C.SIZE] not in WALLS  # noqa: E731
-    goals = {g for g in goals if open_cell(g) or rows[g // C.SIZE][g % C.SIZE] == C.KILLER}
+    goals = {g for g in goals if open_cell(g) or rows[g // C.SIZE][g % C.SIZE] in (C.KILLER, C.PICKABLE)}
     dist, queue = {g: 0 for g in goals}, deque(goals)
     while queue:
         cell = queue.popleft()
@@ -54,7 +56,7 @@ def walk_table(rows, goals: set[int], drop_into: int | None = None) -> torch.Ten
         if cell in goals:
             towards = [k for k, n in neighbours(cell) if n == drop_into]
             table[cell] = 5 + towards[0] if towards else 0
-        elif cell in dist:
+        elif any(n in dist for _, n in neighbours(cell)):  # also out of a picked door's cell
             table[cell] = 1 + min((dist.get(n, 999), k) for k, n in neighbours(cell))[1]
     return table, set(dist)
 
@@ -97,7 +99,7 @@ def run_plan(rows, phases, final: int, kill: bool, envs: int, seed: int, rewards
 
 
 def door_of(rows, mob: int) -> int | None:
-    """The diggable cell next to the room that holds ``mob`` (flood fill from a mob)."""
+    """The diggable or pickable cell next to the room that holds ``mob`` (flood fill from a mob)."""
     cells = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == mob]
     if not cells:
         return None
@@ -106,7 +108,7 @@ def door_of(rows, mob: int) -> int | None:
         cell = queue.popleft()
         for _, nxt in neighbours(cell):
             code = rows[nxt // C.SIZE][nxt % C.SIZE]
-            if code == C.DIGGABLE:
+            if code in (C.DIGGABLE, C.PICKABLE):
                 return nxt
             if nxt not in seen and code not in WALLS:
                 seen.add(nxt)
@@ -115,13 +117,18 @@ def door_of(rows, mob: int) -> int | None:
 
 
 def families(rows):
-    """``name -> (phases, kill)``; the killer is picked by walking onto it."""
+    """``name -> (phases, kill)``. The agent picks a block by walking onto it: the killer, or
+    a pickable door (opened so); a diggable door is dug with the killer."""
     killer = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == C.KILLER]
     pick = [({killer[0]}, None)] if killer else []
-    out = {"stay": ([], False), "kill": (pick, True)}
+    out = {"stay": ([], False)}
+    if pick:
+        out["kill"] = (pick, True)
     for name, mob in (("angel_door", C.ANGEL), ("cow_door", C.COW)):
         door = door_of(rows, mob)
-        if door is not None and pick:
+        if door is not None and rows[door // C.SIZE][door % C.SIZE] == C.PICKABLE:
+            out[name] = ([({door}, None)], False)
+        elif door is not None and pick:
             out[name] = (pick + [({n for _, n in neighbours(door)}, door)], False)
     return out
 
@@ -129,10 +136,13 @@ def families(rows):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task-file", help="an ASCII map (default: the test task)")
+    parser.add_argument("--task", help="a starting task of obelisk/tasks/library.py, by name")
     parser.add_argument("--envs", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     task = load_task_file(args.task_file) if args.task_file else test_task()
+    if args.task:
+        task = starting_tasks([args.task])[0]
     rows = [list(row) for row in task.rows]
     start = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == C.AGENT][0]
     _, reachable = walk_table(rows, {start})
