@@ -39,9 +39,10 @@ def neighbours(cell: int):
             yield k, (r + dr) * C.SIZE + c + dc
 
 
-def walk_table(rows, goals: set[int], drop_into: int | None = None) -> torch.Tensor:
+def walk_table(rows, goals: set[int], drop_into: int | None = None) -> tuple[torch.Tensor, set[int]]:
     """``[81]`` action from each cell on a shortest static path into ``goals`` (0 once there,
-    or the drop towards ``drop_into``). Mobs are ignored: a blocked move is retried."""
+    or the drop towards ``drop_into``), and the cells that reach them. Mobs are ignored: a
+    blocked move is retried."""
     open_cell = lambda i: rows[i // C.SIZE][i % C.SIZE] not in WALLS  # noqa: E731
     goals = {g for g in goals if open_cell(g) or rows[g // C.SIZE][g % C.SIZE] in (C.KILLER, C.PICKABLE)}
     dist, queue = {g: 0 for g in goals}, deque(goals)
@@ -85,9 +86,12 @@ def run_plan(rows, phases, final: int, kill: bool, envs: int, seed: int, rewards
     generator, total = torch.Generator().manual_seed(seed), torch.zeros(envs)
     for _ in range(30):
         position = rules.agent_position(world.grid)
+        flat = world.grid.reshape(envs, -1)
         for k, (goals, dig) in enumerate(zip(goal_sets, dig_cells)):  # advance finished phases
-            flat = world.grid.reshape(envs, -1)
-            done = (flat[:, dig] != C.DIGGABLE) if dig is not None else torch.isin(position, torch.tensor(sorted(goals)))
+            if dig is not None:
+                done = flat[:, dig] != C.DIGGABLE
+            else:
+                done = torch.isin(position, torch.tensor(sorted(goals)))
             phase = torch.where((phase == k) & done, phase + 1, phase)
         action = tables[phase, position]
         if kill:
@@ -140,9 +144,11 @@ def main(argv=None):
     parser.add_argument("--envs", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
-    task = load_task_file(args.task_file) if args.task_file else test_task()
-    if args.task:
-        task = starting_tasks([args.task])[0]
+    try:
+        task = load_task_file(args.task_file) if args.task_file else test_task()
+        task = starting_tasks([args.task])[0] if args.task else task
+    except ValueError as err:  # a bad map or name: one line, naming it
+        parser.error(str(err))
     rows = [list(row) for row in task.rows]
     start = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == C.AGENT][0]
     _, reachable = walk_table(rows, {start})
