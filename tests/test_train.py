@@ -242,7 +242,7 @@ def test_the_skill_probe_trains_then_scores_the_ten_starting_tasks(tmp_path):
     assert list(json.loads(one.strip().splitlines()[-1])["rewards"]) == ["kill_cows"]
     bad = subprocess.run([sys.executable, "scripts/skill_probe.py", "--task", "dig_to_angels"],
                          cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert bad.returncode != 0 and "not a starting task" in bad.stderr.splitlines()[-1]
+    assert bad.returncode != 0 and "unknown or no task names ['dig_to_angels']" in bad.stderr.splitlines()[-1]
 
 
 def test_the_reward_prediction_head_learns_from_imagined_rewards_and_resumes(smoke_cfg, tmp_path):

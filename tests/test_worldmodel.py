@@ -239,7 +239,7 @@ def test_each_collection_batch_plays_fresh_training_tasks(smoke_cfg):
 
 def test_the_free_run_diagnostic_counts_the_simulators_mobs_exactly():
     """scripts/worldmodel_diagnostics.py free-run on the shipped world model: the test task starts
-    with 4 zombies, 1 cow, 4 angels and the agent, and the simulator never adds a mob."""
+    with 4 zombies, 1 cow, 8 angels and the agent, and the simulator never adds a mob."""
     import subprocess
     import sys
 
@@ -250,6 +250,6 @@ def test_the_free_run_diagnostic_counts_the_simulators_mobs_exactly():
     rows = [line.split() for line in out.splitlines()[1:]]
     assert [r[:2] for r in rows[:5]] == [["test", s] for s in ("1", "5", "10", "20", "30")]
     first = [float(v) for v in rows[0][2:]]
-    assert first[1:4] == [1.0, 4.0, 1.0] and 3.5 <= first[0] <= 4.0
+    assert first[1:4] == [1.0, 8.0, 1.0] and 3.5 <= first[0] <= 4.0
     sims = [[float(v) for v in r[2:6]] for r in rows[:5]]
     assert all(later[0] <= earlier[0] for earlier, later in zip(sims, sims[1:]))  # zombies only die
