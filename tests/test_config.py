@@ -51,7 +51,7 @@ def _files(directory):
 
 SHIPPED = [[], ["preset=cpu"], ["preset=paper"], ["preset=smoke"], ["curriculum=smoke"],
            ["worldmodel=small"], *([f"thinking={t}"] for t in ("blank", "encoded", "none", "simulator")),
-           *([f"logger={b}"] for b in ("csv", "none", "tensorboard"))]
+           *([f"logger={b}"] for b in ("csv", "none", "tensorboard")), ["experiment=layout"]]
 
 
 @pytest.mark.parametrize("overrides", SHIPPED, ids=[" ".join(o) or "default" for o in SHIPPED])
@@ -94,6 +94,12 @@ BAD = [  # (overrides, what the one-line message must say)
     (["curriculum.baseline=second_trial"], "curriculum.baseline='second_trial' is unknown; "
                                            "choose one of first_trial, blank"),
 ]
+
+
+def test_experiment_layout_pretrains_on_the_layout_starting_set():
+    from obelisk.tasks.library import LAYOUT_STARTING
+    cfg = _compose("run_dir=unused", "experiment=layout")
+    assert tuple(cfg.curriculum.starting_tasks) == LAYOUT_STARTING and cfg.stage == "train_agent"
 
 
 @pytest.mark.parametrize("overrides, message", BAD, ids=[b[0][0] for b in BAD])

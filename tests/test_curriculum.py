@@ -9,11 +9,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from omegaconf import OmegaConf
 
+from obelisk.env import cells as C
 from obelisk.env.gridworld import GridWorldEnv, WithheldTaskError
 from obelisk.curriculum import TaskPool, tile
 from obelisk.tasks import Task, test_task
 from obelisk.tasks.generate import DEFAULT_WITHHELD, ELEMENTS, random_grids, random_tasks
-from obelisk.tasks.library import starting_tasks
+from obelisk.tasks.library import DEFAULT_STARTING, LAYOUT_STARTING, starting_tasks
 
 CONF = Path(__file__).resolve().parents[1] / "conf" / "curriculum"
 
@@ -27,8 +28,9 @@ def test_starting_tasks_are_ten_named_allowed_tasks_that_build_a_training_env():
     assert env.reset()["observation"].shape == (20, 837)
 
 
-def test_starting_tasks_show_each_withheld_element_and_each_pair():
-    elements = [t.elements() for t in starting_tasks()]
+@pytest.mark.parametrize("names", [DEFAULT_STARTING, LAYOUT_STARTING], ids=["default", "layout"])
+def test_starting_tasks_show_each_withheld_element_and_each_pair(names):
+    elements = [t.elements() for t in starting_tasks(names)]
     for a in DEFAULT_WITHHELD:
         for b in DEFAULT_WITHHELD:
             assert any({a, b} <= e for e in elements), (a, b)
@@ -40,6 +42,22 @@ def test_starting_tasks_can_be_chosen_by_name_and_unknown_names_are_refused():
     assert not pool.tasks[0].contains_all(DEFAULT_WITHHELD) and pool.tasks[0].angel_doors() == []
     with pytest.raises(ValueError, match="unknown or no task names \\['fly'\\]; known: pick_and_drop"):
         TaskPool(n_tasks=4, replicas=1, starting_tasks=["fly"])
+
+
+def test_the_layout_set_is_the_test_task_split_into_two_allowed_tasks():
+    layout = starting_tasks(LAYOUT_STARTING)
+    assert len(layout) == 10 and not any(t.contains_all(DEFAULT_WITHHELD) for t in layout)
+    test, (dig, free) = test_task().rows, [starting_tasks([n])[0].rows for n in
+                                           ("dig_the_door", "free_the_angels_here")]
+    walls = {C.STONE, C.DIGGABLE, C.PICKABLE}
+    for r in range(C.SIZE):  # the same walls, the same doors' cells and the same agent's cell
+        for c in range(C.SIZE):
+            for rows in (dig, free):
+                assert (rows[r][c] in walls) == (test[r][c] in walls), (r, c)
+                assert (rows[r][c] == C.AGENT) == (test[r][c] == C.AGENT)
+    assert dig[5][4] == test[5][4] == C.KILLER and free[2][3] == C.PICKABLE
+    assert [list(row) for row in free[3:]] == [[C.EMPTY if x == C.KILLER else x for x in row]
+                                         for row in test[3:]]  # the mobs of the test task, no killer
 
 
 def test_the_test_task_is_refused_in_training_mode():

@@ -39,3 +39,10 @@ def test_on_free_the_angels_picking_their_door_beats_staying():
     rows = starting_tasks(["free_the_angels"])[0].rows
     assert set(families(rows)) == {"stay", "angel_door"}  # no killer: the door is picked
     assert mean_reward(rows, "angel_door", (0, 5)) > mean_reward(rows, "stay", (5, 8)) + 8.0
+
+
+def test_on_free_the_angels_here_picking_their_door_beats_staying():
+    # The layout set's task (session 8): the test task's map, its door pickable, no killer.
+    rows = starting_tasks(["free_the_angels_here"])[0].rows
+    assert set(families(rows)) == {"stay", "angel_door"}
+    assert mean_reward(rows, "angel_door", (3, 2)) > mean_reward(rows, "stay", (3, 0)) + 10.0

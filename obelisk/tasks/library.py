@@ -204,9 +204,9 @@ DEFAULT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_to_trees"
                     "dig_or_kill")
 # Session 8: the test task's own layout, split into two allowed tasks (digging its door
 # with its killer; freeing its angels by a pickable door) in place of ``dig_to_cows``
-# and ``cows_not_angels``. The test task stays novel as a combination.
+# and ``fruit_trees`` (fruit is in four others). The test task stays novel as a combination.
 LAYOUT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_to_trees", "dig_the_door",
-                   "fruit_trees", "angels_kill_zombies", "avoid_zombies", "free_the_angels_here",
+                   "cows_not_angels", "angels_kill_zombies", "avoid_zombies", "free_the_angels_here",
                    "dig_or_kill")
 
 
