@@ -5,7 +5,10 @@ of 120 steps with the policy, then the A2C loss, backward and an Adam step), wit
 configured ``agent.loss.gradient``; both ways of getting the LSTM's graph are timed.
 ``network_fwd_bwd_s``: the bare LSTM actor-critic, forward and backward over the
 same batch and 120 steps of random input, in the same process. ``overhead`` is
-their ratio. The breakdown says where the rest goes.
+their ratio. The breakdown says where the rest goes. ``policy_alone_s``: the policy's
+120 sequential steps on a recorded episode, without the env: an on-policy rollout
+must pay it, so with ``recompute`` the overhead cannot fall below
+``(network + policy alone) / network`` (``overhead_floor_recompute``) however fast the env.
 
     python benchmarks/train_throughput.py [--preset cpu] [--iterations 3] [--threads 2]
 """
@@ -71,6 +74,18 @@ def bare_network(trainer, batch: int, steps: int):
     return run
 
 
+def policy_alone(trainer, env, steps: int):
+    """The policy's 120 sequential steps on a recorded episode's inputs, without the env."""
+    recorded = play_episode(env, trainer.agent.policy, steps,
+                            keep=("observation", "is_init", "recurrent_state_h", "recurrent_state_c"))
+
+    def run():
+        with torch.no_grad():
+            for t in range(steps):
+                trainer.agent.policy(recorded[:, t].clone())
+    return run
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--preset", default="cpu")
@@ -91,6 +106,7 @@ def main():
     rollout = timed(lambda: play_episode(env, trainer.agent.policy, steps, grad=True), args.iterations)
     no_graph = timed(lambda: play_episode(env, trainer.agent.policy, steps), args.iterations)
     random_policy = timed(lambda: env.rollout(steps, break_when_any_done=False), 1)
+    policy = timed(policy_alone(trainer, env, steps), args.iterations)
     rows = [("iteration, gradient=rollout", iterations["rollout"]),
             ("  rollout with the policy (graph kept)", rollout),
             ("  loss + backward + step (the rest)", iterations["rollout"] - rollout),
@@ -98,7 +114,9 @@ def main():
             ("  rollout with the policy (no graph)", no_graph),
             ("  fused LSTM re-run + loss + backward + step", iterations["recompute"] - no_graph),
             ("rollout with random actions (env only)", random_policy),
-            ("bare network forward + backward", network)]
+            ("policy alone, 120 sequential steps (no env)", policy),
+            ("bare network forward + backward", network),
+            ("floor: network + policy alone (recompute)", network + policy)]
     print(f"batch {batch}, hidden {trainer.agent.hidden_size}, {steps} steps, "
           f"{args.threads} threads")
     for name, seconds in rows:
@@ -110,6 +128,8 @@ def main():
                       "iteration_recompute_s": round(iterations["recompute"], 4),
                       "rollout_s": round(rollout, 4), "no_graph_rollout_s": round(no_graph, 4),
                       "env_only_rollout_s": round(random_policy, 4),
+                      "policy_alone_s": round(policy, 4),
+                      "overhead_floor_recompute": round((network + policy) / network, 3),
                       "overhead": round(iteration / network, 3)}))
 
 
