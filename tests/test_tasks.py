@@ -79,3 +79,21 @@ def test_contains_all_checks_the_withheld_combination():
     assert test_task().contains_all(["zombie", "angel", "killer"])
     assert not Task.from_ascii(map_with({4: "....@..Z.", 5: "A........"})).contains_all(
         ["zombie", "angel", "killer"])
+
+
+def test_the_layout_set_s_digging_tasks_pay_their_scripted_solutions():
+    # Exact sequences on the starting tasks of session 8 (no mobs, so no randomness).
+    from scenarios import DOWN, DROP_UP, LEFT, NOOP, RIGHT, UP, make_env, play
+    from obelisk.tasks.library import starting_tasks
+
+    ahead, door = (starting_tasks([n])[0].to_ascii() for n in ("dig_ahead", "dig_the_door"))
+    # Step into the killer, drop it on the door ahead, step through, harvest; the tree
+    # fruits again 10 steps later.
+    assert play(make_env(ahead), [UP, DROP_UP, UP, UP]) == [0.0, 0.0, 0.0, 1.0]
+    assert play(make_env(ahead), [UP, UP, UP]) == [0.0, 0.0, 0.0]  # the door stops you
+    # dig_the_door: pick the killer below, go to the trees' door, dig it, enter, harvest four.
+    env = make_env(door)
+    rewards = play(env, [DOWN, UP, UP, LEFT, DROP_UP, UP, UP, UP, LEFT, UP, LEFT, UP, LEFT, UP])
+    assert rewards == [0.0] * 7 + [1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0]
+    # The other door leads to an empty room.
+    assert play(make_env(door), [DOWN, UP, UP, RIGHT, DROP_UP, UP, UP, NOOP]) == [0.0] * 8
