@@ -53,6 +53,7 @@ class LossConfig:
     reward_scale: float = MISSING
     advantage_norm: bool = MISSING
     standardize_advantage: bool = False
+    per_task_advantage: bool = False
     reward_prediction_coeff: float = 0.0
     gradient: str = MISSING
 

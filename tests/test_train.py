@@ -225,6 +225,17 @@ def test_standardised_advantages_are_what_the_loss_reads(smoke_cfg, tmp_path):
     assert "train/loss_objective" in trainer.step()
 
 
+def test_per_task_advantages_have_mean_0_and_sd_1_within_each_task(smoke_cfg, tmp_path):
+    trainer = AgentTrainer(smoke_cfg("agent.loss.per_task_advantage=true"), str(tmp_path / "a.pt"))
+    rollout = trainer._play(trainer.pool.tasks, 0, reuse=False)
+    trainer.agent.embed_episodes(rollout)
+    trainer._write_advantage(rollout)
+    by_task = rollout["advantage"].reshape(trainer.pool.n_tasks, -1)  # env i plays task i // replicas
+    assert torch.allclose(by_task.mean(1), torch.zeros(trainer.pool.n_tasks), atol=1e-5)
+    assert torch.allclose(by_task.std(1), torch.ones(trainer.pool.n_tasks), atol=1e-4)
+    assert "train/loss_objective" in trainer.step()
+
+
 def test_the_skill_probe_trains_then_scores_the_ten_starting_tasks(tmp_path):
     import json
 

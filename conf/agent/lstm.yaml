@@ -19,6 +19,8 @@ loss:
   advantage_norm: false  # divide advantages by a running 5-95% range of returns (torchrl PercentileValueNorm);
                          # with reward_scale 0.1 it left the policy near uniform after 200 cpu episodes
   standardize_advantage: false  # centre and scale the batch's advantages (mean 0, s.d. 1) before the loss
+  per_task_advantage: false     # the same within each task's replicas, first (session 8: in the mixed pool
+                                # the zombie tasks' swings drowned dig_ahead, which alone is learnt in 100 episodes)
   reward_prediction_coeff: 0.0  # > 0: an auxiliary head predicts each step's perceived reward (imagined ones
                                 # too) from the LSTM and the action; not in the paper
 optim:

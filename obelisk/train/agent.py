@@ -31,6 +31,20 @@ def resolve_device(name: str) -> torch.device:
     return torch.device(name)
 
 
+def standardize_per_task(advantage: torch.Tensor, replicas: int) -> torch.Tensor:
+    """Advantages ``[B, T, 1]`` centred and scaled within each task's ``replicas`` envs (env ``i``
+    plays task ``i // replicas``), so that a task whose returns swing by tens (zombies) does not
+    drown one that pays +1 (fruit behind a door) in the shared gradient.
+
+    >>> adv = torch.tensor([[1.], [3.], [100.], [300.]]).view(4, 1, 1)
+    >>> standardize_per_task(adv, replicas=2).view(-1).tolist()
+    [-0.7071..., 0.7071..., -0.7071..., 0.7071...]
+    """
+    by_task = advantage.reshape(advantage.shape[0] // replicas, -1)
+    mean, std = by_task.mean(1, keepdim=True), by_task.std(1, keepdim=True)
+    return ((by_task - mean) / (std + 1e-8)).reshape(advantage.shape)
+
+
 def make_loss(agent, cfg) -> A2CLoss:
     """TorchRL's A2C loss over the agent's heads, with the configured advantage estimator."""
     if cfg["advantage"] not in ESTIMATORS:
@@ -149,6 +163,8 @@ class AgentTrainer:
         advantage, target = values["advantage"], values["value_target"]
         if self.loss.advantage_norm is not None:  # A2CLoss updates it only for its own estimate
             self.loss.advantage_norm.update(target)
+        if self.cfg.agent.loss.get("per_task_advantage", False):
+            advantage = standardize_per_task(advantage, self.pool.replicas)
         if self.cfg.agent.loss.standardize_advantage:
             advantage = (advantage - advantage.mean()) / (advantage.std() + 1e-8)
         rollout["advantage"], rollout["value_target"] = advantage, target
