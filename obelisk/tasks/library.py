@@ -172,6 +172,19 @@ STARTING_TASKS_ASCII = {
         ....T....
         .........
     """,
+    # A step between dig_ahead and dig_the_door (session 8): the same rooms, a killer
+    # right below each door, one step from the agent.
+    "dig_the_door_near": """
+        TTTT#....
+        ....#....
+        ###D#D###
+        ...X.X...
+        ....@....
+        .........
+        .........
+        .........
+        .........
+    """,
     # The test task without its killer, the angels' door pickable (session 8, the
     # ``layout`` set): pick the door so that the angels come out and kill the zombies.
     # Allowed: zombie + angel, no killer.
@@ -218,11 +231,13 @@ DEFAULT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_to_trees"
                     "dig_or_kill")
 # Session 8: the test task's own layout, split into two allowed tasks (digging its door
 # with its killer; freeing its angels by a pickable door) in place of ``dig_to_cows``
-# and ``fruit_trees`` (fruit is in four others), and ``dig_ahead`` in place of ``dig_to_trees``
-# (a near-random policy digs it 17x as often). The test task stays novel as a combination.
+# and ``fruit_trees`` (fruit is in four others), ``dig_ahead`` in place of ``dig_to_trees``
+# (a near-random policy digs it 17x as often) and ``dig_the_door_near`` in place of
+# ``dig_or_kill``: dig_ahead -> dig_the_door_near -> dig_the_door are steps, without which
+# dig_the_door is never found. The test task stays novel as a combination.
 LAYOUT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_ahead", "dig_the_door",
                    "cows_not_angels", "angels_kill_zombies", "avoid_zombies", "free_the_angels_here",
-                   "dig_or_kill")
+                   "dig_the_door_near")
 
 
 def starting_tasks(names=None) -> list[Task]:
