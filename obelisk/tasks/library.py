@@ -146,7 +146,9 @@ STARTING_TASKS_ASCII = {
     """,
     # The test task's walls, doors and killer, with fruit trees in one room and nothing in
     # the other (session 8, the ``layout`` set): pick the killer below you, dig the door
-    # of the trees' room, go in and harvest. A flip puts the trees on either side.
+    # of the trees' room, go in and harvest. Training tasks are not flipped, so the trees
+    # are always on the side of the unflipped test task's angels (the test task is flipped
+    # at evaluation: in half its envs the angels are on the other side).
     "dig_the_door": """
         TTTT#....
         ....#....
