@@ -38,7 +38,7 @@ AT_LEAST_ONE = ("curriculum.n_tasks", "curriculum.replicas", "curriculum.generat
                     "autoencoder.steps", "autoencoder.batch_size", "predictor.steps",
                     "predictor.batch_size", "data.n_tasks", "data.batch", "data.autoencoder_episodes",
                     "data.predictor_episodes", "data.eval_episodes")))
-AT_LEAST_ZERO = ("curriculum.pretrain_episodes", "curriculum.keep_starting", "thinking.n_thinking_trials",
+AT_LEAST_ZERO = ("curriculum.pretrain_episodes", "curriculum.keep_starting", "curriculum.warmup_episodes", "thinking.n_thinking_trials",
                  "agent.loss.entropy_coeff", "agent.loss.critic_coeff",
                  "worldmodel.autoencoder.reward_weight", "agent.loss.reward_prediction_coeff")
 ABOVE_ZERO = ("agent.optim.lr", "agent.loss.max_grad_norm", "worldmodel.autoencoder.lr",
@@ -57,7 +57,8 @@ def _choices() -> dict:
     return {"stage": STAGES, "thinking.mode": THINKING_MODES,
             "thinking.train_mode": TRAIN_THINKING_MODES, "agent.loss.advantage": ADVANTAGES,
             "agent.loss.gradient": GRADIENTS, "curriculum.baseline": BASELINES,
-            "logger.backend": BACKENDS, "logger.mode": WANDB_MODES}
+            "logger.backend": BACKENDS, "logger.mode": WANDB_MODES,
+            "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES)}
 
 
 def _check_names(cfg: DictConfig) -> None:
@@ -71,6 +72,13 @@ def _check_names(cfg: DictConfig) -> None:
         from obelisk.tasks.library import starting_tasks
 
         starting_tasks(cfg.curriculum.starting_tasks)  # an unknown name fails now, one line
+    if cfg.curriculum.get("warmup_tasks") is not None:
+        from obelisk.tasks.library import starting_tasks
+
+        try:
+            starting_tasks(cfg.curriculum.warmup_tasks)
+        except ValueError as err:
+            raise ValueError(str(err).replace("starting_tasks", "warmup_tasks", 1)) from None
     for name in cfg.thinking.rewards:
         if name not in cfg.env.rewards:
             raise ValueError(f"thinking.rewards.{name} is not a reward; "
@@ -92,7 +100,7 @@ def validate(cfg: DictConfig) -> None:
     for key, choices in _choices().items():
         value = OmegaConf.select(cfg, key)
         if value not in choices:
-            raise ValueError(f"{key}={value!r} is unknown; choose one of {', '.join(choices)}")
+            raise ValueError(f"{key}={value!r} is unknown; choose one of {', '.join(map(str, choices))}")
     for keys, bound, ok in ((AT_LEAST_ONE, ">= 1", lambda v: v >= 1),
                             (AT_LEAST_ZERO, ">= 0", lambda v: v >= 0),
                             (ABOVE_ZERO, "> 0", lambda v: v > 0)):

@@ -2,7 +2,9 @@
 
 The batch is ``n_tasks`` tasks x ``replicas`` copies; env ``i`` plays task
 ``i // replicas``. The pool starts as the 10 starting tasks tiled to ``n_tasks``
-(pre-training). After ``pretrain_episodes`` episodes, every ``generate_every``
+(pre-training); an optional warm-up (``warmup_episodes``) plays other starting tasks
+first (``warmup_tasks``, tiled), optionally with another thinking mode. After
+``pretrain_episodes`` episodes (warm-up included), every ``generate_every``
 episodes the trainer generates ``n_tasks`` random candidates (``generate``), runs
 one full episode on them, and ``replace`` swaps the lowest-scoring
 ``replace_fraction`` of the current tasks for the best-scoring candidates.
@@ -13,6 +15,9 @@ Running episodes is the trainer's job: this module only takes trial rewards in.
 ['dig_or_kill', 'pick_and_drop', 'kill_zombies']
 >>> pool.generation_due(999), pool.generation_due(1000), pool.generation_due(1010)
 (False, True, True)
+>>> staged = TaskPool(n_tasks=4, replicas=1, warmup_episodes=300, warmup_tasks=["dig_ahead"])
+>>> [t.name for t in staged.tasks_for(299)], [t.name for t in staged.tasks_for(300)][:2]
+(['dig_ahead', 'dig_ahead', 'dig_ahead', 'dig_ahead'], ['pick_and_drop', 'kill_zombies'])
 """
 
 from collections.abc import Sequence
@@ -58,13 +63,22 @@ class TaskPool:
             generated tasks then crowd out the starting skills (``docs/results.md``).
         starting_tasks: names of the pre-training tasks (``obelisk.tasks.library``); None: the
             default 10. The pool tiles them, so the first ``len(starting_tasks)`` slots hold one each.
+        warmup_episodes: the first episodes (counted within ``pretrain_episodes``) play
+            ``warmup_tasks`` instead of the pool; 0: no warm-up (the paper).
+        warmup_tasks: names of the warm-up's starting tasks, tiled to ``n_tasks``.
+        warmup_thinking: the thinking mode while warming up (``none``: one real trial, 4x
+            cheaper; None: as in training). The trainer reads it; the pool only keeps it.
+            Session 9 (``docs/results.md``): digging is learnt in 300 episodes without thinking
+            and not within 600 mixed with the zombie tasks.
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
     def __init__(self, n_tasks: int = 100, replicas: int = 50, pretrain_episodes: int = 1000,
                  generate_every: int = 10, replace_fraction: float = 0.1,
                  withheld: Sequence[str] | None = DEFAULT_WITHHELD, baseline: str = "first_trial",
-                 keep_starting: int = 0, starting_tasks: Sequence[str] | None = None, seed: int = 0):
+                 keep_starting: int = 0, starting_tasks: Sequence[str] | None = None,
+                 warmup_episodes: int = 0, warmup_tasks: Sequence[str] | None = None,
+                 warmup_thinking: str | None = None, seed: int = 0):
         if baseline not in BASELINES:
             raise ValueError(f"curriculum.baseline={baseline!r} is unknown; choose from {', '.join(BASELINES)}")
         if n_tasks < 1 or replicas < 1 or generate_every < 1 or not 0 <= replace_fraction <= 1:
@@ -72,6 +86,9 @@ class TaskPool:
                              f"generate_every={generate_every}, replace_fraction={replace_fraction}")
         if not 0 <= keep_starting <= n_tasks:
             raise ValueError(f"curriculum.keep_starting={keep_starting} must be between 0 and n_tasks={n_tasks}")
+        if not 0 <= warmup_episodes <= pretrain_episodes or (warmup_episodes and not warmup_tasks):
+            raise ValueError(f"curriculum.warmup_episodes={warmup_episodes} needs warmup_tasks and must be "
+                             f"between 0 and pretrain_episodes={pretrain_episodes}")
         self.n_tasks, self.replicas, self.keep_starting = n_tasks, replicas, keep_starting
         self.pretrain_episodes, self.generate_every = pretrain_episodes, generate_every
         self.replace_fraction, self.baseline = replace_fraction, baseline
@@ -79,6 +96,9 @@ class TaskPool:
         self.rng = torch.Generator().manual_seed(int(seed))
         self.tasks: list[Task] = []
         self.set_tasks(tile(library.starting_tasks(starting_tasks), n_tasks))
+        self.warmup_episodes, self.warmup_thinking = warmup_episodes, warmup_thinking
+        self.warmup = tile(library.starting_tasks(warmup_tasks), n_tasks) if warmup_episodes else []
+        check_not_withheld(self.warmup, self.withheld)
         self.scores = torch.full((n_tasks,), float("nan"))  # NaN: not scored yet
         self.generated = 0  # candidates drawn so far, for unique names
         self.history: list[dict] = []
@@ -91,6 +111,14 @@ class TaskPool:
         self.tasks = list(tasks)
 
     # -- schedule --------------------------------------------------------------
+    def in_warmup(self, episode: int) -> bool:
+        """Is training episode ``episode`` (0-based) still in the warm-up?"""
+        return episode < self.warmup_episodes
+
+    def tasks_for(self, episode: int) -> list[Task]:
+        """The tasks that training episode ``episode`` plays: the warm-up's, then the pool."""
+        return self.warmup if self.in_warmup(episode) else self.tasks
+
     def in_pretraining(self, episode: int) -> bool:
         """Is training episode ``episode`` (0-based) still on the starting tasks only?"""
         return episode < self.pretrain_episodes

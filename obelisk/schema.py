@@ -85,6 +85,9 @@ class CurriculumConfig:
     baseline: str = MISSING
     keep_starting: int = 0
     starting_tasks: Optional[List[str]] = None
+    warmup_episodes: int = 0
+    warmup_tasks: Optional[List[str]] = None
+    warmup_thinking: Optional[str] = None  # None: thinking.train_mode
 
 
 @dataclass

@@ -91,6 +91,10 @@ BAD = [  # (overrides, what the one-line message must say)
                                        "set eval.pool_file"),
     (["curriculum.starting_tasks=[kill_cows,fly]"], "curriculum.starting_tasks: unknown or no task names "
                                                      "['fly']"),
+    (["curriculum.warmup_tasks=[dig_ahead,dig]"], "curriculum.warmup_tasks: unknown or no task names ['dig']"),
+    (["curriculum.warmup_thinking=dream"], "curriculum.warmup_thinking='dream' is unknown; "
+                                           "choose one of None, simulator, none"),
+    (["curriculum.warmup_episodes=-1"], "curriculum.warmup_episodes=-1 must be >= 0"),
     (["curriculum.baseline=second_trial"], "curriculum.baseline='second_trial' is unknown; "
                                            "choose one of first_trial, blank"),
 ]

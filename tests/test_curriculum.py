@@ -227,3 +227,14 @@ def test_keep_starting_never_replaces_the_first_slots_even_when_they_score_lowes
 def test_keep_starting_out_of_range_is_refused():
     with pytest.raises(ValueError, match="keep_starting=21"):
         TaskPool(n_tasks=20, replicas=1, keep_starting=21)
+
+
+def test_the_warmup_is_a_prefix_of_pretraining_and_needs_its_tasks():
+    pool = TaskPool(n_tasks=3, replicas=1, pretrain_episodes=5, warmup_episodes=2,
+                    warmup_tasks=["dig_ahead", "dig_the_door"])
+    assert [t.name for t in pool.tasks_for(1)] == ["dig_ahead", "dig_the_door", "dig_ahead"]
+    assert pool.tasks_for(2) is pool.tasks and pool.in_pretraining(4) and not pool.generation_due(4)
+    with pytest.raises(ValueError, match="warmup_episodes=6 needs warmup_tasks and must be between"):
+        TaskPool(n_tasks=3, replicas=1, pretrain_episodes=5, warmup_episodes=6, warmup_tasks=["dig_ahead"])
+    with pytest.raises(ValueError, match="warmup_episodes=2 needs warmup_tasks"):
+        TaskPool(n_tasks=3, replicas=1, pretrain_episodes=5, warmup_episodes=2)

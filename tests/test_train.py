@@ -277,3 +277,19 @@ def test_the_reward_prediction_head_learns_from_imagined_rewards_and_resumes(smo
     plain.save()
     with pytest.raises(CheckpointError, match="reward_prediction=False, this run needs reward_prediction=True"):
         AgentTrainer(cfg, str(tmp_path / "plain.pt")).load()
+
+
+def test_the_warmup_plays_its_own_tasks_without_thinking_then_the_pool_with_it(smoke_cfg, tmp_path):
+    """``curriculum.warmup_*``: the first episodes play the warm-up's tasks in one real trial and
+    leave the pool's scores alone; then the pool's tasks come back, with three imagined trials."""
+    cfg = smoke_cfg("curriculum.warmup_episodes=1", "curriculum.warmup_tasks=[dig_ahead]",
+                    "curriculum.warmup_thinking=none")
+    trainer = AgentTrainer(cfg, str(tmp_path / "w.pt"))
+    warm = trainer.step()
+    assert set(k for k in warm if "trial" in k) == {"train/warmup_trial1_reward"}
+    assert {t.name for t in trainer._env_tasks[0]} == {"dig_ahead"} and trainer._env_tasks[1] == "none"
+    assert torch.isnan(trainer.pool.scores).all()
+    after = trainer.step()
+    assert {"train/trial1_reward", "train/trial4_reward"} <= set(after)
+    assert trainer._env_tasks[0] == trainer.pool.tasks and trainer._env_tasks[1] == "simulator"
+    assert not torch.isnan(trainer.pool.scores).any()

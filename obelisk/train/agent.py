@@ -86,19 +86,25 @@ class AgentTrainer:
     def _episode_seed(self, episode: int, stream: int = 0) -> int:
         return (int(self.cfg.seed) * 1_000_003 + episode) * 4 + stream
 
-    def _thinking_env(self, tasks, seed: int, blank: bool = False):
+    def _thinking_mode(self, episode: int) -> str:
+        """The imagination of training episode ``episode``: the warm-up may think otherwise."""
+        warmup = self.pool.warmup_thinking
+        return warmup if self.pool.in_warmup(episode) and warmup else self.cfg.thinking.train_mode
+
+    def _thinking_env(self, tasks, seed: int, blank: bool = False, mode: str | None = None):
         th = self.cfg.thinking
         real = GridWorldEnv(tasks, self.pool.replicas, seed=seed, device=self.device,
                             withheld=self.pool.withheld, max_steps=th.trial_steps, **self.env_cfg)
-        env = make_thinking_env(real, th.train_mode, seed, th.n_thinking_trials, th.trial_steps,
-                                blank=blank)
+        env = make_thinking_env(real, mode or self._thinking_mode(self.episode), seed,
+                                th.n_thinking_trials, th.trial_steps, blank=blank)
         return self.agent.wrap_env(env)
 
     def _play(self, tasks, seed: int, reuse: bool, grad: bool = False, blank: bool = False):
-        if not reuse or self._env_tasks != tasks:
-            env = self._thinking_env(tasks, seed, blank)
+        mode = self._thinking_mode(self.episode)
+        if not reuse or self._env_tasks != (tasks, mode):
+            env = self._thinking_env(tasks, seed, blank, mode)
             if reuse:
-                self._env, self._env_tasks = env, list(tasks)
+                self._env, self._env_tasks = env, (list(tasks), mode)
         env = self._env if reuse else env
         env.set_seed(seed)
         torch.manual_seed(seed)
@@ -107,10 +113,11 @@ class AgentTrainer:
     # -- one episode, one generation event -------------------------------------
     def train_episode(self) -> dict:
         keep_graph = self.cfg.agent.loss.gradient == "rollout"
-        rollout = self._play(self.pool.tasks, self._episode_seed(self.episode), reuse=True,
-                             grad=keep_graph)
+        rollout = self._play(self.pool.tasks_for(self.episode), self._episode_seed(self.episode),
+                             reuse=True, grad=keep_graph)
         trial_return = rollout["next", "trial_return"][:, -1]
-        if self.pool.baseline == "first_trial":  # the blank baseline scores at generation events
+        warmup = self.pool.in_warmup(self.episode)  # the warm-up's tasks are not the pool's
+        if self.pool.baseline == "first_trial" and not warmup:  # blank: scored at generation events
             self.pool.observe(trial_return.cpu())
         rollout["next", "reward"] = rollout["next", "reward"] * self.cfg.agent.loss.reward_scale
         if keep_graph:
@@ -133,7 +140,8 @@ class AgentTrainer:
                                                    self.cfg.agent.loss.max_grad_norm)
         self.optim.step()
         means = trial_return.mean(0).tolist()
-        metrics = {f"train/trial{k + 1}_reward": v for k, v in enumerate(means)}
+        prefix = "train/warmup_" if warmup else "train/"
+        metrics = {f"{prefix}trial{k + 1}_reward": v for k, v in enumerate(means)}
         metrics.update({f"train/{k}": float(v.detach()) for k, v in losses.items()},
                        **{"train/grad_norm": float(grad_norm)})
         return metrics
