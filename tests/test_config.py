@@ -106,6 +106,14 @@ def test_experiment_layout_pretrains_on_the_layout_starting_set():
     assert tuple(cfg.curriculum.starting_tasks) == LAYOUT_STARTING and cfg.stage == "train_agent"
 
 
+def test_experiment_staged_warms_up_without_thinking_on_the_layout_set():
+    from obelisk.tasks.library import LAYOUT_STARTING
+    cfg = _compose("run_dir=unused", "experiment=staged")
+    assert tuple(cfg.curriculum.warmup_tasks) == tuple(cfg.curriculum.starting_tasks) == LAYOUT_STARTING
+    assert cfg.curriculum.warmup_thinking == "none" and cfg.thinking.train_mode == "simulator"
+    assert cfg.agent.loss.critic_coeff == 0.01 and cfg.agent.loss.per_task_advantage
+
+
 @pytest.mark.parametrize("overrides, message", BAD, ids=[b[0][0] for b in BAD])
 def test_a_bad_input_fails_at_start_in_one_line(overrides, message):
     line = error_of(*overrides)

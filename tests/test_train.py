@@ -293,3 +293,16 @@ def test_the_warmup_plays_its_own_tasks_without_thinking_then_the_pool_with_it(s
     assert {"train/trial1_reward", "train/trial4_reward"} <= set(after)
     assert trainer._env_tasks[0] == trainer.pool.tasks and trainer._env_tasks[1] == "simulator"
     assert not torch.isnan(trainer.pool.scores).any()
+
+
+def test_the_critic_share_of_the_lstm_gradient_scales_with_its_weight(smoke_cfg, tmp_path):
+    """``scripts/gradient_shares.py``: the critic term's gradient is linear in ``critic_coeff`` and
+    the policy's does not depend on it; both reach the shared LSTM."""
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    from gradient_shares import gradient_norms
+
+    heavy = gradient_norms(AgentTrainer(smoke_cfg("agent.loss.critic_coeff=0.5"), str(tmp_path / "a.pt")))
+    light = gradient_norms(AgentTrainer(smoke_cfg("agent.loss.critic_coeff=0.01"), str(tmp_path / "b.pt")))
+    assert light["loss_critic"]["lstm"] == pytest.approx(heavy["loss_critic"]["lstm"] / 50, rel=1e-3)
+    assert light["loss_objective"]["lstm"] == pytest.approx(heavy["loss_objective"]["lstm"], rel=1e-5)
+    assert heavy["loss_objective"]["lstm"] > 0 and heavy["loss_critic"]["all"] > heavy["loss_critic"]["lstm"]
