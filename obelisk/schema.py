@@ -115,6 +115,7 @@ class TrainConfig:
     eval_envs: int = MISSING
     checkpoint_every: int = MISSING
     log_every: int = MISSING
+    init_agent: Optional[str] = None  # start from this agent's weights (agent.pt or agent_training.pt)
 
 
 @dataclass

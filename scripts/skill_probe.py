@@ -2,12 +2,14 @@
 
 Pre-trains an agent from scratch on the starting tasks only (``curriculum.pretrain_episodes``
 is set to the episode count, so no task is ever generated), then plays each starting task
-once on ``--envs`` envs and prints its last-trial reward, then their mean and one JSON line.
+once on ``--envs`` envs and prints its last-trial reward (and the thinking trials' before it), then
+their mean and one JSON line.
 Any Hydra override of ``conf/`` may follow; ``thinking=none`` (one real trial) is 4x cheaper
 and isolates the skills from thinking.
 
     python scripts/skill_probe.py --episodes 400 thinking=none agent.optim.lr=3e-3
     python scripts/skill_probe.py --agent checkpoints/cpu/agent.pt thinking=simulator  # no training
+    python scripts/skill_probe.py --agent RUN/agent_training.pt thinking=simulator  # a run's checkpoint
     python scripts/skill_probe.py --task kill_cows --episodes 300 thinking=none  # one task only
 """
 
@@ -64,16 +66,19 @@ def main() -> None:
         trainer.save()
     train_s = time.time() - start
     thinking = dict(cfg.thinking, mode=cfg.thinking.train_mode, rewards={}, blank=False)
-    rewards = {task.name: round(evaluate(trainer.agent, trainer.env_cfg, thinking, args.envs, seed=1,
-                                         task=task)["trial_reward"][-1], 3) for task in tasks}
-    print("| task | last-trial reward |\n|---|---|")
-    for name, reward in rewards.items():
-        print(f"| {name} | {reward:.3f} |")
+    trials = {task.name: [round(r, 3) for r in evaluate(trainer.agent, trainer.env_cfg, thinking, args.envs,
+                                                        seed=1, task=task)["trial_reward"]] for task in tasks}
+    rewards = {name: by_trial[-1] for name, by_trial in trials.items()}
+    n = len(next(iter(trials.values())))
+    print("| task | last-trial reward |" + "".join(f" trial {k + 1} |" for k in range(n - 1)))
+    print("|---|---|" + "---|" * (n - 1))
+    for name, by_trial in trials.items():
+        print(f"| {name} | {by_trial[-1]:.3f} |" + "".join(f" {r:.3f} |" for r in by_trial[:-1]))
     mean = sum(rewards.values()) / len(rewards)
     print(f"| mean | {mean:.3f} |")
     print(json.dumps({"episodes": 0 if args.agent else args.episodes, "train_s": round(train_s, 1),
                       "s_per_episode": round(train_s / max(args.episodes, 1), 3) if not args.agent else None,
-                      "mean": round(mean, 3), "rewards": rewards, "task": args.task, "overrides": args.overrides}))
+                      "mean": round(mean, 3), "rewards": rewards, "trials": trials, "task": args.task, "overrides": args.overrides}))
 
 
 def _trials(cfg) -> int:

@@ -244,6 +244,8 @@ def test_the_skill_probe_trains_then_scores_the_ten_starting_tasks(tmp_path):
                          cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
     result = json.loads(out.strip().splitlines()[-1])
     assert result["episodes"] == 2 and len(result["rewards"]) == 10
+    assert all(len(by_trial) == 1 and by_trial[-1] == result["rewards"][name]
+               for name, by_trial in result["trials"].items())  # thinking=none: one trial
     assert result["rewards"]["dig_to_cows"] >= 0 and result["rewards"]["kill_zombies"] <= 0
     assert os.path.exists(tmp_path / "agent_training.pt")
     one = subprocess.run([sys.executable, "scripts/skill_probe.py", "--episodes", "1", "--envs", "20",
@@ -306,3 +308,16 @@ def test_the_critic_share_of_the_lstm_gradient_scales_with_its_weight(smoke_cfg,
     assert light["loss_critic"]["lstm"] == pytest.approx(heavy["loss_critic"]["lstm"] / 50, rel=1e-3)
     assert light["loss_objective"]["lstm"] == pytest.approx(heavy["loss_objective"]["lstm"], rel=1e-5)
     assert heavy["loss_objective"]["lstm"] > 0 and heavy["loss_critic"]["all"] > heavy["loss_critic"]["lstm"]
+
+
+def test_init_agent_starts_from_another_runs_weights_and_refuses_other_sizes(smoke_cfg, tmp_path):
+    source = AgentTrainer(smoke_cfg(), str(tmp_path / "source.pt"))
+    source.step()
+    source.save()
+    started = AgentTrainer(smoke_cfg(f"train.init_agent={tmp_path / 'source.pt'}"), str(tmp_path / "b.pt"))
+    assert started.episode == 0
+    for key, value in _weights(source).items():
+        assert torch.equal(value, started.agent.state_dict()[key]), key
+    with pytest.raises(CheckpointError, match=r"train.init_agent=.*source.pt holds an agent of .*'hidden_size'"):
+        AgentTrainer(smoke_cfg(f"train.init_agent={tmp_path / 'source.pt'}", "agent.net.hidden_size=8"),
+                     str(tmp_path / "c.pt"))

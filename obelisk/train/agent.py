@@ -18,7 +18,7 @@ from obelisk.env import GridWorldEnv
 from obelisk.evaluate import evaluate
 from obelisk.tasks import test_task
 from obelisk.thinking import make_thinking_env
-from obelisk.train.checkpoint import load_checkpoint, save_checkpoint
+from obelisk.train.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from obelisk.train.logging import trim_scalar_logs
 from obelisk.train.rollout import play_episode
 
@@ -78,9 +78,20 @@ class AgentTrainer:
             self.reward_head = torch.nn.Linear(self.agent.hidden_size, self.agent.n_actions).to(self.device)
         heads = [] if self.reward_head is None else list(self.reward_head.parameters())
         self.optim = instantiate(cfg.agent.optim)([*self.agent.parameters(), *heads])
+        if cfg.train.get("init_agent"):  # weights only: a fresh optimiser, pool and episode count
+            self._init_weights(cfg.train.init_agent, probe)
         self.episode = 0
         self.last_eval: dict = {}
         self._env, self._env_tasks = None, None
+
+    def _init_weights(self, path: str, probe) -> None:
+        from obelisk.agent.checkpoint import agent_signature, load_agent
+
+        loaded, _ = load_agent(path, probe.observation_spec, probe.action_spec)
+        if agent_signature(loaded) != agent_signature(self.agent):
+            raise CheckpointError(f"train.init_agent={path} holds an agent of {agent_signature(loaded)}, "
+                                  f"the config builds {agent_signature(self.agent)}")
+        self.agent.load_state_dict(loaded.state_dict())
 
     # -- envs ----------------------------------------------------------------
     def _episode_seed(self, episode: int, stream: int = 0) -> int:
