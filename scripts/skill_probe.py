@@ -10,6 +10,7 @@ and isolates the skills from thinking.
     python scripts/skill_probe.py --episodes 400 thinking=none agent.optim.lr=3e-3
     python scripts/skill_probe.py --agent checkpoints/cpu/agent.pt thinking=simulator  # no training
     python scripts/skill_probe.py --agent RUN/agent_training.pt thinking=simulator  # a run's checkpoint
+    python scripts/skill_probe.py --agent RUN/agent_training.pt --blank thinking=simulator  # blank thinking
     python scripts/skill_probe.py --task kill_cows --episodes 300 thinking=none  # one task only
 """
 
@@ -39,6 +40,8 @@ def main() -> None:
     parser.add_argument("--agent", default=None, help="evaluate this agent checkpoint instead of training")
     parser.add_argument("--task", default=None, help="pre-train on this starting task only (tiled)")
     parser.add_argument("--out", default="/tmp/skill_probe", help="run directory (checkpoint, agent)")
+    parser.add_argument("--blank", action="store_true",
+                        help="score with blank imagined observations (what thinking is worth: compare)")
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
@@ -65,7 +68,7 @@ def main() -> None:
                       f"entropy {metrics['train/entropy']:.3f}, {time.time() - start:.0f} s", flush=True)
         trainer.save()
     train_s = time.time() - start
-    thinking = dict(cfg.thinking, mode=cfg.thinking.train_mode, rewards={}, blank=False)
+    thinking = dict(cfg.thinking, mode=cfg.thinking.train_mode, rewards={}, blank=args.blank)
     trials = {task.name: [round(r, 3) for r in evaluate(trainer.agent, trainer.env_cfg, thinking, args.envs,
                                                         seed=1, task=task)["trial_reward"]] for task in tasks}
     rewards = {name: by_trial[-1] for name, by_trial in trials.items()}
@@ -78,7 +81,7 @@ def main() -> None:
     print(f"| mean | {mean:.3f} |")
     print(json.dumps({"episodes": 0 if args.agent else args.episodes, "train_s": round(train_s, 1),
                       "s_per_episode": round(train_s / max(args.episodes, 1), 3) if not args.agent else None,
-                      "mean": round(mean, 3), "rewards": rewards, "trials": trials, "task": args.task, "overrides": args.overrides}))
+                      "mean": round(mean, 3), "rewards": rewards, "trials": trials, "blank": args.blank, "task": args.task, "overrides": args.overrides}))
 
 
 def _trials(cfg) -> int:

@@ -253,6 +253,12 @@ def test_the_skill_probe_trains_then_scores_the_ten_starting_tasks(tmp_path):
                           "preset=smoke", "thinking=none"],
                          cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
     assert list(json.loads(one.strip().splitlines()[-1])["rewards"]) == ["kill_cows"]
+    blank = subprocess.run([sys.executable, "scripts/skill_probe.py", "--agent", str(tmp_path / "agent_training.pt"),
+                            "--blank", "--envs", "20", "--threads", "1", "--out", str(tmp_path / "blank"),
+                            "preset=smoke", "thinking=simulator"],
+                           cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
+    scored = json.loads(blank.strip().splitlines()[-1])
+    assert scored["blank"] and all(len(by_trial) == 4 for by_trial in scored["trials"].values())
     bad = subprocess.run([sys.executable, "scripts/skill_probe.py", "--task", "dig_to_angels"],
                          cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert bad.returncode != 0 and "unknown or no task names ['dig_to_angels']" in bad.stderr.splitlines()[-1]
