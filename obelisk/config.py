@@ -38,7 +38,8 @@ AT_LEAST_ONE = ("curriculum.n_tasks", "curriculum.replicas", "curriculum.generat
                     "autoencoder.steps", "autoencoder.batch_size", "predictor.steps",
                     "predictor.batch_size", "data.n_tasks", "data.batch", "data.autoencoder_episodes",
                     "data.predictor_episodes", "data.eval_episodes")))
-AT_LEAST_ZERO = ("curriculum.pretrain_episodes", "curriculum.keep_starting", "curriculum.warmup_episodes", "thinking.n_thinking_trials",
+AT_LEAST_ZERO = ("curriculum.pretrain_episodes", "curriculum.keep_starting", "curriculum.warmup_episodes",
+                 "thinking.n_thinking_trials",
                  "agent.loss.entropy_coeff", "agent.loss.critic_coeff",
                  "worldmodel.autoencoder.reward_weight", "agent.loss.reward_prediction_coeff")
 ABOVE_ZERO = ("agent.optim.lr", "agent.loss.max_grad_norm", "worldmodel.autoencoder.lr",
