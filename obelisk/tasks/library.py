@@ -201,6 +201,33 @@ STARTING_TASKS_ASCII = {
         .........
         .Z.....Z.
     """,
+    # dig_the_door with the test task's zombies and cow (session 10, ``experiment=zombie_door``):
+    # the layout set's agent digs the door alone but, with zombies about, leaves the killer
+    # where it lies (docs/results.md, session 9). Allowed: zombie + killer, no angel. It and
+    # its mirror image are both in the set, so that "the left door" is not the lesson (the
+    # test task is flipped at evaluation); the trees tell the side.
+    "dig_the_door_zombies": """
+        TTTT#..C.
+        ....#....
+        ###D#D###
+        .........
+        ....@....
+        ....X....
+        .Z.....Z.
+        .........
+        .Z.....Z.
+    """,
+    "dig_the_door_zombies_mirror": """
+        .C..#TTTT
+        ....#....
+        ###D#D###
+        .........
+        ....@....
+        ....X....
+        .Z.....Z.
+        .........
+        .Z.....Z.
+    """,
     # Killers are scarce: spend them on cows (+1), not on angels (nothing).
     "cows_not_angels": """
         A.......C
@@ -240,6 +267,9 @@ DEFAULT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_to_trees"
 LAYOUT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_ahead", "dig_the_door",
                    "cows_not_angels", "angels_kill_zombies", "avoid_zombies", "free_the_angels_here",
                    "dig_the_door_near")
+
+# Session 10: the layout set and the test task's map with trees for angels, both ways round.
+ZOMBIE_DOOR_STARTING = LAYOUT_STARTING + ("dig_the_door_zombies", "dig_the_door_zombies_mirror")
 
 
 def starting_tasks(names=None) -> list[Task]:
