@@ -114,6 +114,13 @@ def test_experiment_staged_warms_up_without_thinking_on_the_layout_set():
     assert cfg.agent.loss.critic_coeff == 0.01 and cfg.agent.loss.per_task_advantage
 
 
+def test_experiment_zombie_door_is_staged_with_both_zombie_door_tasks_kept():
+    from obelisk.tasks.library import ZOMBIE_DOOR_STARTING
+    cfg = _compose("run_dir=unused", "experiment=zombie_door")
+    assert tuple(cfg.curriculum.warmup_tasks) == tuple(cfg.curriculum.starting_tasks) == ZOMBIE_DOOR_STARTING
+    assert cfg.curriculum.keep_starting == len(ZOMBIE_DOOR_STARTING) and cfg.agent.loss.critic_coeff == 0.01
+
+
 @pytest.mark.parametrize("overrides, message", BAD, ids=[b[0][0] for b in BAD])
 def test_a_bad_input_fails_at_start_in_one_line(overrides, message):
     line = error_of(*overrides)

@@ -238,3 +238,16 @@ def test_the_warmup_is_a_prefix_of_pretraining_and_needs_its_tasks():
         TaskPool(n_tasks=3, replicas=1, pretrain_episodes=5, warmup_episodes=6, warmup_tasks=["dig_ahead"])
     with pytest.raises(ValueError, match="warmup_episodes=2 needs warmup_tasks"):
         TaskPool(n_tasks=3, replicas=1, pretrain_episodes=5, warmup_episodes=2)
+
+
+def test_the_zombie_door_tasks_are_the_test_task_with_trees_for_its_angels_both_ways_round():
+    from obelisk.tasks.library import ZOMBIE_DOOR_STARTING
+    tasks = starting_tasks(ZOMBIE_DOOR_STARTING)
+    assert len(tasks) == 12 and not any(t.contains_all(DEFAULT_WITHHELD) for t in tasks)
+    left, right = starting_tasks(["dig_the_door_zombies", "dig_the_door_zombies_mirror"])
+    assert right.rows == left.flip_lr().rows
+    test = test_task().rows
+    assert left.rows[2:] == test[2:]  # the same walls, doors, agent, killer and zombies
+    # the angels' room: fruit trees along its top row (as dig_the_door), the rest empty
+    assert [list(row) for row in left.rows[:2]] == [[C.TREE if x == C.ANGEL else x for x in test[0]],
+                                                   [C.EMPTY if x == C.ANGEL else x for x in test[1]]]

@@ -97,3 +97,29 @@ def test_the_layout_set_s_digging_tasks_pay_their_scripted_solutions():
     assert rewards == [0.0] * 7 + [1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 1.0]
     # The other door leads to an empty room.
     assert play(make_env(door), [DOWN, UP, UP, RIGHT, DROP_UP, UP, UP, NOOP]) == [0.0] * 8
+
+
+def test_digging_to_the_trees_among_zombies_beats_every_scripted_plan_without_it():
+    # dig_the_door_zombies (session 10) is worth learning only if its door pays with the
+    # zombies about: dig_the_door's fruit plan, against the best scripted plans that do not
+    # (stay, or spend the killer on a zombie; their best final cells: test_task_strategies).
+    import torch
+    from scenarios import DOWN, DROP_UP, LEFT, RIGHT, UP
+    from obelisk.env import rules
+    from obelisk.env.rules import Dynamics, Rewards, World
+    from obelisk.tasks.library import starting_tasks
+    from obelisk.tasks.strategies import families, run_plan
+    task = starting_tasks(["dig_the_door_zombies"])[0]
+    envs, generator = 300, torch.Generator().manual_seed(0)
+    grid = torch.tensor(task.rows, dtype=torch.uint8).expand(envs, -1, -1).clone()
+    world = World(grid, torch.zeros(envs, dtype=torch.uint8), torch.zeros_like(grid))
+    plan = [DOWN, UP, UP, LEFT, DROP_UP, UP, UP, UP, LEFT, UP, LEFT, UP, LEFT, UP] + [RIGHT, UP, LEFT, UP] * 4
+    total = torch.zeros(envs)
+    for action in plan:
+        world, reward = rules.step(world, torch.full((envs,), action), rules.sample_draws(generator, envs),
+                                   Rewards(), Dynamics())
+        total += reward
+    rows = [list(row) for row in task.rows]
+    best_other = max(run_plan(rows, phases, cell, kill, envs, 0, Rewards(), Dynamics())[0]
+                     for phases, kill in families(rows).values() for cell in (35, 40, 72))
+    assert total.mean() > best_other + 10, (total.mean(), best_other)
