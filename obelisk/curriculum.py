@@ -220,15 +220,18 @@ class TaskPool:
         the generator."""
         return {"tasks": [t.to_ascii() for t in self.tasks], "names": [t.name for t in self.tasks],
                 "reward_scales": [t.reward_scale for t in self.tasks],
+                "fruit_scales": [t.fruit_scale for t in self.tasks],
                 "scores": self.scores.clone(), "history": [dict(e) for e in self.history],
                 "generated": self.generated, "rng_state": self.rng.get_state(),
                 "withheld": list(self.withheld)}
 
     def load_state_dict(self, state: dict) -> None:
         """Restore a ``state_dict``; refuses tasks holding this pool's withheld combination."""
-        scales = state.get("reward_scales", [1.0] * len(state["tasks"]))  # older checkpoints: all 1
-        tasks = [with_fields(Task.from_ascii(text, name=name), reward_scale=float(scale))
-                 for text, name, scale in zip(state["tasks"], state["names"], scales)]
+        ones = [1.0] * len(state["tasks"])  # older checkpoints: all 1
+        scales = zip(state.get("reward_scales", ones), state.get("fruit_scales", ones))
+        tasks = [with_fields(Task.from_ascii(text, name=name), reward_scale=float(scale),
+                             fruit_scale=float(fruit))
+                 for text, name, (scale, fruit) in zip(state["tasks"], state["names"], scales)]
         self.set_tasks(tasks)
         self.scores = torch.as_tensor(state["scores"], dtype=torch.float32).clone()
         self.history = [dict(e) for e in state["history"]]

@@ -251,3 +251,13 @@ def test_the_zombie_door_tasks_are_the_test_task_with_trees_for_its_angels_both_
     # the angels' room: fruit trees along its top row (as dig_the_door), the rest empty
     assert [list(row) for row in left.rows[:2]] == [[C.TREE if x == C.ANGEL else x for x in test[0]],
                                                    [C.EMPTY if x == C.ANGEL else x for x in test[1]]]
+
+
+def test_the_state_dict_keeps_fruit_scales():
+    from obelisk.tasks.library import starting_tasks
+    pool = TaskPool(n_tasks=2, replicas=1, starting_tasks=["dig_the_door", "dig_the_door_poison"])
+    assert [t.fruit_scale for t in pool.tasks] == [1.0, -1.0]
+    restored = TaskPool(n_tasks=2, replicas=1)
+    restored.load_state_dict(pool.state_dict())
+    assert [t.fruit_scale for t in restored.tasks] == [1.0, -1.0]
+    assert restored.tasks[1].rows == starting_tasks(["dig_the_door"])[0].rows

@@ -147,3 +147,29 @@ def test_a_tasks_reward_scale_multiplies_its_rewards_only():
     assert torch.equal(rewards_scaled[:, 2:4], -rewards[:, 2:4])
     assert torch.equal(rewards_scaled[:, :2], rewards[:, :2]) and torch.equal(rewards_scaled[:, 4:], rewards[:, 4:])
     assert torch.equal(obs_scaled[..., :C.PREV_REWARD], obs[..., :C.PREV_REWARD])
+
+
+def test_a_tasks_fruit_scale_changes_the_fruits_reward_alone():
+    """Eat the tree to the right, wait, eat it again (it regrows in 10 steps): +1 each time,
+    -1 each time with the fruit poison; the zombie's touches are kept as they are."""
+    from dataclasses import replace
+    food = Task.from_ascii("""
+        .........
+        .........
+        .........
+        .........
+        ...@T....
+        .........
+        ...Z.....
+        .........
+        .........
+    """, name="tree_and_zombie")
+    eats = [torch.tensor([a]) for a in [C.RIGHT] + [C.NOOP] * 10 + [C.RIGHT]]
+    _, food_rewards = rollout(GridWorldEnv([food], seed=3), eats)
+    _, poison_rewards = rollout(GridWorldEnv([replace(food, fruit_scale=-1.0)], seed=3), eats)
+    food_rewards, poison_rewards = food_rewards.flatten(), poison_rewards.flatten()
+    fruit = torch.zeros(len(eats))
+    fruit[0] = fruit[-1] = 1.0
+    assert (food_rewards - fruit != 0).any()  # the zombie touches the agent
+    assert torch.equal(poison_rewards, food_rewards - 2 * fruit)
+    assert Task.flip_lr(replace(food, fruit_scale=-1.0)).fruit_scale == -1.0

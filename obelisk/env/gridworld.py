@@ -21,7 +21,7 @@ from torchrl.envs import EnvBase
 from obelisk.env import cells as C
 from obelisk.env import rules
 from obelisk.env.agent_input import agent_fields, step_output
-from obelisk.env.rules import Dynamics, Rewards, World
+from obelisk.env.rules import Dynamics, Rewards, World, fruit_eaten
 # A module import (not ``from ... import Task``): obelisk.tasks imports obelisk.env too,
 # and either package may be imported first.
 import obelisk.tasks.task as task_module
@@ -105,6 +105,8 @@ class GridWorldEnv(EnvBase):
         self._t = torch.zeros(batch, dtype=torch.long, device=self.device)
         scales = torch.tensor([t.reward_scale for t in tasks], dtype=torch.float32)
         self._reward_scale = scales.repeat_interleave(replicas).to(self.device)  # Task.reward_scale
+        fruit = torch.tensor([t.fruit_scale for t in tasks], dtype=torch.float32)
+        self._fruit_extra = ((fruit - 1.0) * self.rewards.fruit).repeat_interleave(replicas).to(self.device)
         self._make_specs(batch)
         self._set_seed(seed)
 
@@ -193,8 +195,9 @@ class GridWorldEnv(EnvBase):
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         action = action_index(tensordict["action"])
         draws = rules.sample_draws(self.rng, self.batch_size[0], self.device)
+        before = self._world.grid
         self._world, reward = rules.step(self._world, action, draws, self.rewards, self.dynamics)
-        reward = reward * self._reward_scale
+        reward = (reward + self._fruit_extra * fruit_eaten(before, self._world.grid)) * self._reward_scale
         self._t = self._t + 1
         return self._output(reward, action)
 

@@ -37,7 +37,7 @@ CHASE_SHIFT = 2
 CHASE_RESOLUTION = DRAW_HIGH >> CHASE_SHIFT
 
 __all__ = ["DIRECTIONS", "Dynamics", "Rewards", "World", "agent_act", "agent_position",
-           "angels_kill", "binary_observation", "binary_planes", "carried_one_hot",
+           "angels_kill", "binary_observation", "fruit_eaten", "binary_planes", "carried_one_hot",
            "mob_directions", "move_mobs", "sample_draws", "step", "tick_trees", "zombie_touch"]
 PAD = C.SIZE  # zeros around a flat batch, so that every neighbour view stays in bounds
 U8 = torch.uint8
@@ -231,6 +231,12 @@ def _touches(grid: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
     lay = layout(agent.shape[0], grid.device)
     cells = lay.neighbour.index_select(0, agent - lay.base) + lay.base.view(-1, 1)
     return (grid.take(cells) == C.ZOMBIE).sum(1)  # [B, 4] neighbours, the own cell if outside
+
+
+def fruit_eaten(before: torch.Tensor, after: torch.Tensor) -> torch.Tensor:
+    """``[B]`` float: fruit eaten in a step, from the grids before and after it (a fruiting
+    tree turns empty only when eaten; a killer leaves no tree at all)."""
+    return ((before == C.TREE) & (after == C.EMPTY_TREE)).flatten(1).sum(1).float()
 
 
 def zombie_touch(world: World, rewards: Rewards) -> torch.Tensor:

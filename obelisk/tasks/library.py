@@ -272,11 +272,38 @@ LAYOUT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_ahead", "d
 ZOMBIE_DOOR_STARTING = LAYOUT_STARTING + ("dig_the_door_zombies", "dig_the_door_zombies_mirror")
 
 
+# Session 11: look-alike twins. ``<name>_poison`` is ``<name>``'s map with its fruit made
+# poison (``Task.fruit_scale=-1``), the rest unchanged. The two look the same, so only
+# tasting tells them apart, and an imagined trial tastes for free: dig in imagination, then
+# dig for real only where the imagined fruit paid. In ``dig_or_kill`` and the zombie tasks
+# the choice cannot wait for a real taste: the one killer digs the door or kills a zombie.
+POISON_TWINS = ("dig_ahead", "dig_the_door_near", "dig_the_door", "dig_or_kill",
+                "dig_the_door_zombies", "dig_the_door_zombies_mirror")
+POISON = "_poison"
+LOOKALIKE_STARTING = ZOMBIE_DOOR_STARTING + ("dig_or_kill",) + tuple(name + POISON for name in POISON_TWINS)
+
+
+def _starting_task(name: str) -> Task | None:
+    if name in STARTING_TASKS_ASCII:
+        return Task.from_ascii(STARTING_TASKS_ASCII[name], name=name)
+    if name.endswith(POISON) and name[: -len(POISON)] in POISON_TWINS:
+        twin = Task.from_ascii(STARTING_TASKS_ASCII[name[: -len(POISON)]], name=name)
+        return Task(twin.rows, name, fruit_scale=-1.0)
+    return None
+
+
 def starting_tasks(names=None) -> list[Task]:
-    """The starting tasks named (default: the 10 of ``DEFAULT_STARTING``), in that order."""
+    """The starting tasks named (default: the 10 of ``DEFAULT_STARTING``), in that order.
+
+    >>> food, poison = starting_tasks(["dig_the_door", "dig_the_door_poison"])
+    >>> food.rows == poison.rows, food.fruit_scale, poison.fruit_scale
+    (True, 1.0, -1.0)
+    """
     names = DEFAULT_STARTING if names is None else tuple(str(name) for name in names)
-    unknown = [name for name in names if name not in STARTING_TASKS_ASCII]
+    tasks = [_starting_task(name) for name in names]
+    unknown = [name for name, task in zip(names, tasks) if task is None]
     if unknown or not names:
+        known = list(STARTING_TASKS_ASCII) + [name + POISON for name in POISON_TWINS]
         raise ValueError(f"curriculum.starting_tasks: unknown or no task names {unknown}; "
-                         f"known: {', '.join(STARTING_TASKS_ASCII)}")
-    return [Task.from_ascii(STARTING_TASKS_ASCII[name], name=name) for name in names]
+                         f"known: {', '.join(known)}")
+    return tasks

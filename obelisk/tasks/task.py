@@ -43,12 +43,14 @@ class Task:
     ``reward_scale`` multiplies every reward the task gives (real and imagined alike). It is 1
     for every task of the paper; a pair of look-alike tasks with scales 1 and -1 hides what
     the map's rewards are worth, so only trying them (or imagining it) tells the agent
-    (``scripts/thinking_control.py``).
+    (``scripts/thinking_control.py``). ``fruit_scale`` multiplies the fruit's reward alone
+    (before ``reward_scale``): at -1 the fruit is poison and the rest of the task unchanged.
     """
 
     rows: tuple[tuple[int, ...], ...]
     name: str = ""
     reward_scale: float = 1.0
+    fruit_scale: float = 1.0
 
     @classmethod
     def from_ascii(cls, text: str, name: str = "") -> "Task":
@@ -78,7 +80,8 @@ class Task:
 
     def flip_lr(self) -> "Task":
         """The mirror image (left-right); the test task's rooms swap sides."""
-        return Task(tuple(tuple(reversed(row)) for row in self.rows), self.name, self.reward_scale)
+        return Task(tuple(tuple(reversed(row)) for row in self.rows), self.name, self.reward_scale,
+                    self.fruit_scale)
 
     def elements(self) -> set[str]:
         """Names of the cell kinds present."""
