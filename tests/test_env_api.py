@@ -173,3 +173,14 @@ def test_a_tasks_fruit_scale_changes_the_fruits_reward_alone():
     assert (food_rewards - fruit != 0).any()  # the zombie touches the agent
     assert torch.equal(poison_rewards, food_rewards - 2 * fruit)
     assert Task.flip_lr(replace(food, fruit_scale=-1.0)).fruit_scale == -1.0
+
+
+def test_poison_fruit_costs_what_food_pays_whenever_it_is_eaten():
+    """Bump into the tree every step: it is also eaten in the very steps it fruits again."""
+    from dataclasses import replace
+    food = Task.from_ascii("\n".join(["....T....", "....@...."] + ["........."] * 7), name="bump")
+    bump = [torch.full((1,), C.UP)] * 30
+    _, food_rewards = rollout(GridWorldEnv([food], seed=0), bump)
+    _, poison_rewards = rollout(GridWorldEnv([replace(food, fruit_scale=-1.0)], seed=0), bump)
+    assert food_rewards.sum() == 3  # steps 1, 12 and 23 (regrow_steps 10)
+    assert torch.equal(poison_rewards, -food_rewards)

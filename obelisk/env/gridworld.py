@@ -195,9 +195,9 @@ class GridWorldEnv(EnvBase):
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         action = action_index(tensordict["action"])
         draws = rules.sample_draws(self.rng, self.batch_size[0], self.device)
-        before = self._world.grid
         self._world, reward = rules.step(self._world, action, draws, self.rewards, self.dynamics)
-        reward = (reward + self._fruit_extra * fruit_eaten(before, self._world.grid)) * self._reward_scale
+        eaten = fruit_eaten(self._world, self.dynamics.regrow_steps)
+        reward = (reward + self._fruit_extra * eaten) * self._reward_scale
         self._t = self._t + 1
         return self._output(reward, action)
 

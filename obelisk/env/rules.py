@@ -233,10 +233,12 @@ def _touches(grid: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
     return (grid.take(cells) == C.ZOMBIE).sum(1)  # [B, 4] neighbours, the own cell if outside
 
 
-def fruit_eaten(before: torch.Tensor, after: torch.Tensor) -> torch.Tensor:
-    """``[B]`` float: fruit eaten in a step, from the grids before and after it (a fruiting
-    tree turns empty only when eaten; a killer leaves no tree at all)."""
-    return ((before == C.TREE) & (after == C.EMPTY_TREE)).flatten(1).sum(1).float()
+def fruit_eaten(world: World, regrow_steps: int) -> torch.Tensor:
+    """``[B]`` float: fruit eaten in the step that led to ``world``. A harvest sets the tree's
+    timer to ``regrow_steps`` after the step's tick, so no other empty tree holds it then
+    (comparing the grids before and after would miss a tree that fruits and is eaten in one step)."""
+    eaten = (world.grid == C.EMPTY_TREE) & (world.regrow == regrow_steps)
+    return eaten.flatten(1).sum(1).float()
 
 
 def zombie_touch(world: World, rewards: Rewards) -> torch.Tensor:
