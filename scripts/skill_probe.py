@@ -12,6 +12,7 @@ and isolates the skills from thinking.
     python scripts/skill_probe.py --agent RUN/agent_training.pt thinking=simulator  # a run's checkpoint
     python scripts/skill_probe.py --agent RUN/agent_training.pt --blank thinking=simulator  # blank thinking
     python scripts/skill_probe.py --task kill_cows --episodes 300 thinking=none  # one task only
+    python scripts/skill_probe.py --agent A.pt thinking.rewards.fruit=-1.0  # fruit flipped in imagination only
 """
 
 import argparse
@@ -68,7 +69,8 @@ def main() -> None:
                       f"entropy {metrics['train/entropy']:.3f}, {time.time() - start:.0f} s", flush=True)
         trainer.save()
     train_s = time.time() - start
-    thinking = dict(cfg.thinking, mode=cfg.thinking.train_mode, rewards={}, blank=args.blank)
+    # thinking.rewards overrides (e.g. thinking.rewards.fruit=-1.0) act inside the imagination, as in evaluate
+    thinking = dict(cfg.thinking, mode=cfg.thinking.train_mode, blank=args.blank)
     trials = {task.name: [round(r, 3) for r in evaluate(trainer.agent, trainer.env_cfg, thinking, args.envs,
                                                         seed=1, task=task)["trial_reward"]] for task in tasks}
     rewards = {name: by_trial[-1] for name, by_trial in trials.items()}
