@@ -121,6 +121,17 @@ def test_experiment_zombie_door_is_staged_with_both_zombie_door_tasks_kept():
     assert cfg.curriculum.keep_starting == len(ZOMBIE_DOOR_STARTING) and cfg.agent.loss.critic_coeff == 0.01
 
 
+def test_experiment_lookalike_keeps_every_task_and_its_twins_are_poison():
+    from obelisk.curriculum import TaskPool
+    from obelisk.tasks.library import LOOKALIKE_STARTING
+    cfg = _compose("run_dir=unused", "experiment=lookalike")
+    assert tuple(cfg.curriculum.starting_tasks) == LOOKALIKE_STARTING
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(LOOKALIKE_STARTING)
+    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
+    poison = {t.name for t in pool.tasks if t.fruit_scale == -1.0}
+    assert poison == {t.name for t in pool.tasks if t.name.endswith("_poison")} and len(poison) == 6
+
+
 @pytest.mark.parametrize("overrides, message", BAD, ids=[b[0][0] for b in BAD])
 def test_a_bad_input_fails_at_start_in_one_line(overrides, message):
     line = error_of(*overrides)
