@@ -55,6 +55,7 @@ class LossConfig:
     standardize_advantage: bool = False
     per_task_advantage: bool = False
     reward_prediction_coeff: float = 0.0
+    imagined_reward_coeff: float = 0.0
     gradient: str = MISSING
 
 

@@ -327,3 +327,19 @@ def test_init_agent_starts_from_another_runs_weights_and_refuses_other_sizes(smo
     with pytest.raises(CheckpointError, match=r"train.init_agent=.*source.pt holds an agent of .*'hidden_size'"):
         AgentTrainer(smoke_cfg(f"train.init_agent={tmp_path / 'source.pt'}", "agent.net.hidden_size=8"),
                      str(tmp_path / "c.pt"))
+
+
+def test_imagined_reward_coeff_counts_the_imagined_trials_once_and_the_real_trial_unchanged(smoke_cfg, tmp_path):
+    """``agent.loss.imagined_reward_coeff``: the loss's reward is the perceived reward times the
+    coefficient in the imagined trials and the real reward, untouched, in the real one."""
+    trainer = AgentTrainer(smoke_cfg("agent.loss.imagined_reward_coeff=0.25"), str(tmp_path / "i.pt"))
+    rollout = trainer._play(trainer.pool.tasks, 0, reuse=False)
+    loss_reward = trainer._loss_reward(rollout)
+    thinking = slice(0, 3 * trainer.cfg.thinking.trial_steps)
+    perceived = rollout["next", "perceived_reward"]
+    assert perceived[:, thinking].abs().sum() > 0
+    torch.testing.assert_close(loss_reward[:, thinking], 0.25 * perceived[:, thinking])
+    real = slice(3 * trainer.cfg.thinking.trial_steps, None)
+    torch.testing.assert_close(loss_reward[:, real], rollout["next", "reward"][:, real])
+    plain = AgentTrainer(smoke_cfg(), str(tmp_path / "p.pt"))
+    assert plain._loss_reward(rollout) is rollout["next", "reward"]

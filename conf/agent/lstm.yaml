@@ -23,6 +23,8 @@ loss:
                                 # the zombie tasks' swings drowned dig_ahead, which alone is learnt in 100 episodes)
   reward_prediction_coeff: 0.0  # > 0: an auxiliary head predicts each step's perceived reward (imagined ones
                                 # too) from the LSTM and the action; not in the paper
+  imagined_reward_coeff: 0.0    # > 0: the loss also counts the imagined trials' (perceived) reward, times this,
+                                # so that they learn the real trial's skills; the paper's is 0; not in the paper
 optim:
   _target_: torch.optim.Adam
   _partial_: true

@@ -130,7 +130,7 @@ class AgentTrainer:
         warmup = self.pool.in_warmup(self.episode)  # the warm-up's tasks are not the pool's
         if self.pool.baseline == "first_trial" and not warmup:  # blank: scored at generation events
             self.pool.observe(trial_return.cpu())
-        rollout["next", "reward"] = rollout["next", "reward"] * self.cfg.agent.loss.reward_scale
+        rollout["next", "reward"] = self._loss_reward(rollout) * self.cfg.agent.loss.reward_scale
         if keep_graph:
             self.agent.next_embed(rollout)  # the rollout's own embeddings, graph included
         else:
@@ -156,6 +156,13 @@ class AgentTrainer:
         metrics.update({f"train/{k}": float(v.detach()) for k, v in losses.items()},
                        **{"train/grad_norm": float(grad_norm)})
         return metrics
+
+    def _loss_reward(self, rollout) -> torch.Tensor:
+        """The reward the loss sees: the real trial's, plus ``imagined_reward_coeff`` times what the
+        imagined trials showed (the perceived reward; in the real trial it equals the reward, so
+        the real trial is counted once). The paper's coefficient is 0; not in the paper."""
+        reward, coeff = rollout["next", "reward"], self.cfg.agent.loss.get("imagined_reward_coeff", 0.0)
+        return reward + coeff * (rollout["next", "perceived_reward"] - reward) if coeff else reward
 
     def _reward_prediction_loss(self, rollout) -> torch.Tensor:
         """MSE of predicting each step's perceived reward (imagined ones included) from the LSTM's
