@@ -64,7 +64,26 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
         "trial_reward_se": [round(v, 4) for v in _standard_error(returns).tolist()],
         "real_minus_first": [round(float(gain.mean()), 4), round(float(_standard_error(gain)), 4)],
         "outcomes": recorder.summary() if recorder is not None else None,
+        "door_after_imagined": door_after_imagined(final["trial_door_open"]) if has_door else None,
     }
+
+
+def door_after_imagined(door_open: torch.Tensor) -> dict | None:
+    """Does the real trial repeat what an imagined trial found? P(door open in the last trial)
+    among the envs that opened it in some earlier trial, and among those that never did, with
+    the envs counted in each: ``{"opened": [p, n], "not_opened": [p, n]}`` (p None where n is 0).
+
+    >>> door_after_imagined(torch.tensor([[True, False, True], [False, False, False], [False, False, True]]))
+    {'opened': [1.0, 1], 'not_opened': [0.5, 2]}
+    """
+    if door_open.shape[1] < 2:
+        return None
+    imagined, real = door_open[:, :-1].any(1), door_open[:, -1].float()
+
+    def share(mask):
+        n = int(mask.sum())
+        return [round(float(real[mask].mean()), 4) if n else None, n]
+    return {"opened": share(imagined), "not_opened": share(~imagined)}
 
 
 def _standard_error(x: torch.Tensor) -> torch.Tensor:
@@ -100,7 +119,21 @@ def results_table(results: list[dict]) -> str:
             ["n/a" if v is None else f"{v:.3f}" for v in doors] + \
             ["{:+.2f} ± {:.2f}".format(*r["real_minus_first"]) if "real_minus_first" in r else "n/a"]
         rows.append("| " + " | ".join(cells) + " |")
-    return "\n".join(rows) + "\n" + outcomes_table(results)
+    return "\n".join(rows) + "\n" + repeats_table(results) + outcomes_table(results)
+
+
+def repeats_table(results: list[dict]) -> str:
+    """P(door in the real trial) after an imagined trial opened it, and after none did."""
+    rows = [r for r in results if r.get("door_after_imagined")]
+    if not rows:
+        return ""
+    lines = ["", "| thinking | P(real door \\| opened while thinking) (envs) | P(real door \\| not) (envs) |",
+             "|---|---|---|"]
+    for r in rows:
+        cells = [f"{'n/a' if p is None else f'{p:.3f}'} ({n})" for p, n in
+                 (r["door_after_imagined"]["opened"], r["door_after_imagined"]["not_opened"])]
+        lines.append("| " + " | ".join([r["thinking"]] + cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def outcomes_table(results: list[dict]) -> str:

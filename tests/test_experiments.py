@@ -45,6 +45,15 @@ def test_results_table_shows_the_thinking_gain_with_its_standard_error():
                                       "| 0.400 | +4.50 ± 0.25 |")
 
 
+def test_results_table_says_whether_the_real_trial_repeats_an_imagined_door():
+    from obelisk.evaluate import results_table
+
+    row = {"thinking": "simulator", "trial_reward": [0.0] * 4, "door_open": [0.5, 0.0, 0.0, 0.25],
+           "real_minus_first": [0.0, 0.0],
+           "door_after_imagined": {"opened": [0.5, 2], "not_opened": [None, 0]}}
+    assert "| simulator | 0.500 (2) | n/a (0) |" in results_table([row]).splitlines()
+
+
 def test_evaluating_on_a_training_pool_plays_every_pool_task(smoke_cfg, tmp_path):
     from obelisk.evaluate import evaluate_stage
 

@@ -139,6 +139,8 @@ def test_main_job_end_to_end_on_the_smoke_preset(tmp_path):
     assert se >= 0 and gain == pytest.approx(result["trial_reward"][-1] - result["trial_reward"][0],
                                              abs=1e-3)
     assert len(result["trial_reward"]) == 4 and result["n_envs"] == 16
+    repeats = result["door_after_imagined"]  # every env is in exactly one of the two groups
+    assert repeats["opened"][1] + repeats["not_opened"][1] == 16
 
 
 def test_backprop_through_the_rollout_equals_rerunning_the_lstm(smoke_cfg, tmp_path):
