@@ -109,13 +109,14 @@ def load_models(cfg, agent=None, worldmodel=None, device="cpu", need_worldmodel:
 
 def results_table(results: list[dict]) -> str:
     """A markdown table: one row per imagination, trial rewards and P(door open) per trial."""
-    n = len(results[0]["trial_reward"])
+    n = max(len(r["trial_reward"]) for r in results)
     head = (["thinking"] + [f"reward t{k + 1}" for k in range(n)] + [f"door t{k + 1}" for k in range(n)]
             + [f"t{n} - t1 (± s.e.)"])
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in results:
-        doors = r["door_open"] or [None] * n
-        cells = [r["thinking"]] + [f"{v:.2f}" for v in r["trial_reward"]] + \
+        pad = [None] * (n - len(r["trial_reward"]))  # fewer trials (thinking=none): the last is the real one
+        doors = pad + (r["door_open"] or [None] * len(r["trial_reward"]))
+        cells = [r["thinking"]] + ["n/a" if v is None else f"{v:.2f}" for v in pad + r["trial_reward"]] + \
             ["n/a" if v is None else f"{v:.3f}" for v in doors] + \
             ["{:+.2f} ± {:.2f}".format(*r["real_minus_first"]) if "real_minus_first" in r else "n/a"]
         rows.append("| " + " | ".join(cells) + " |")

@@ -45,6 +45,16 @@ def test_results_table_shows_the_thinking_gain_with_its_standard_error():
                                       "| 0.400 | +4.50 ± 0.25 |")
 
 
+def test_results_table_puts_a_single_trial_under_the_real_trial():
+    from obelisk.evaluate import results_table
+
+    four = {"thinking": "simulator", "trial_reward": [-3.0, -2.0, -1.0, 1.5],
+            "door_open": [0.1, 0.2, 0.3, 0.4], "real_minus_first": [4.5, 0.25]}
+    one = {"thinking": "none", "trial_reward": [-2.5], "door_open": [0.5], "real_minus_first": [0.0, 0.0]}
+    assert results_table([four, one]).splitlines()[3] == (
+        "| none | n/a | n/a | n/a | -2.50 | n/a | n/a | n/a | 0.500 | +0.00 ± 0.00 |")
+
+
 def test_results_table_says_whether_the_real_trial_repeats_an_imagined_door():
     from obelisk.evaluate import results_table
 
