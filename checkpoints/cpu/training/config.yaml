@@ -12,20 +12,25 @@ agent:
   net:
     _target_: obelisk.agent.LSTMActorCritic
     hidden_size: 128
+    egocentric_radius: 0
+    forget_bias: null
   loss:
     entropy_coeff: 0.01
-    critic_coeff: 0.5
+    critic_coeff: 0.01
     advantage: gae
     gamma: 0.99
     lmbda: 1.0
     max_grad_norm: 1.0
     reward_scale: 1.0
     advantage_norm: false
+    standardize_advantage: false
+    per_task_advantage: true
+    reward_prediction_coeff: 0.0
     gradient: recompute
   optim:
     _target_: torch.optim.Adam
     _partial_: true
-    lr: 0.001
+    lr: 0.003
 worldmodel:
   sizes:
     hidden_autoencoder: 256
@@ -42,7 +47,7 @@ worldmodel:
     batch_size: 32
     grad_clip: 1.0
   data:
-    n_tasks: 20
+    n_tasks: 250
     batch: 500
     autoencoder_episodes: 2000
     predictor_episodes: 2000
@@ -50,15 +55,52 @@ worldmodel:
   checkpoint: worldmodel.pt
 curriculum:
   _target_: obelisk.curriculum.TaskPool
-  n_tasks: 20
-  replicas: 25
-  pretrain_episodes: 300
+  n_tasks: 19
+  replicas: 10
+  pretrain_episodes: 1500
   generate_every: 10
   replace_fraction: 0.1
   withheld:
   - zombie
   - angel
   - killer
+  baseline: first_trial
+  keep_starting: 19
+  starting_tasks:
+  - pick_and_drop
+  - kill_zombies
+  - kill_cows
+  - dig_ahead
+  - dig_the_door
+  - cows_not_angels
+  - angels_kill_zombies
+  - avoid_zombies
+  - free_the_angels_here
+  - dig_the_door_near
+  - dig_the_door_zombies
+  - dig_the_door_zombies_mirror
+  - dig_or_kill
+  - dig_ahead_poison
+  - dig_the_door_near_poison
+  - dig_the_door_poison
+  - dig_or_kill_poison
+  - dig_the_door_zombies_poison
+  - dig_the_door_zombies_mirror_poison
+  warmup_episodes: 0
+  warmup_tasks:
+  - pick_and_drop
+  - kill_zombies
+  - kill_cows
+  - dig_ahead
+  - dig_the_door
+  - cows_not_angels
+  - angels_kill_zombies
+  - avoid_zombies
+  - free_the_angels_here
+  - dig_the_door_near
+  - dig_the_door_zombies
+  - dig_the_door_zombies_mirror
+  warmup_thinking: none
 thinking:
   mode: simulator
   train_mode: simulator
@@ -79,17 +121,19 @@ logger:
 stage: train_agent
 seed: 0
 device: auto
-resume: true
+resume: false
 run_dir: ${hydra:runtime.output_dir}
 train:
-  episodes: 3000
-  eval_every: 100
+  episodes: 1000
+  eval_every: 250
   eval_envs: 1000
   checkpoint_every: 50
   log_every: 10
+  init_agent: /work/runs/s10/zd/snaps/agent_1250.pt
 eval:
   n_envs: 5000
   modes: null
   task_file: null
+  pool_file: null
   agent_checkpoint: ${oc.env:OBELISK_AGENT_CKPT,checkpoints/cpu/agent.pt}
   worldmodel_checkpoint: ${oc.env:OBELISK_WM_CKPT,checkpoints/cpu/worldmodel.pt}
