@@ -54,13 +54,14 @@ RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": 
 
 def _choices() -> dict:
     from obelisk.curriculum import BASELINES
+    from obelisk.planned import PLANS
     from obelisk.train.logging import BACKENDS  # torchrl: imported only when a run starts
 
     return {"stage": STAGES, "thinking.mode": THINKING_MODES,
             "thinking.train_mode": TRAIN_THINKING_MODES, "agent.loss.advantage": ADVANTAGES,
             "agent.loss.gradient": GRADIENTS, "curriculum.baseline": BASELINES,
             "logger.backend": BACKENDS, "logger.mode": WANDB_MODES,
-            "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES)}
+            "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES), "thinking.plan": (None, *PLANS)}
 
 
 def _check_names(cfg: DictConfig) -> None:
@@ -115,6 +116,9 @@ def validate(cfg: DictConfig) -> None:
     for mode in cfg.eval.modes or ():
         if mode not in EVAL_MODES:
             raise ValueError(f"eval.modes holds {mode!r}; choose from {', '.join(EVAL_MODES)}")
+    if cfg.thinking.plan is not None and cfg.thinking.mode != "simulator":
+        raise ValueError(f"thinking.plan={cfg.thinking.plan} needs thinking.mode=simulator, "
+                         f"not {cfg.thinking.mode}")
     _check_names(cfg)
     _check_device(cfg.device)
     if cfg.eval.task_file is not None:

@@ -221,6 +221,7 @@ class TaskPool:
         return {"tasks": [t.to_ascii() for t in self.tasks], "names": [t.name for t in self.tasks],
                 "reward_scales": [t.reward_scale for t in self.tasks],
                 "fruit_scales": [t.fruit_scale for t in self.tasks],
+                "angel_kill_scales": [t.angel_kill_scale for t in self.tasks],
                 "scores": self.scores.clone(), "history": [dict(e) for e in self.history],
                 "generated": self.generated, "rng_state": self.rng.get_state(),
                 "withheld": list(self.withheld)}
@@ -228,10 +229,11 @@ class TaskPool:
     def load_state_dict(self, state: dict) -> None:
         """Restore a ``state_dict``; refuses tasks holding this pool's withheld combination."""
         ones = [1.0] * len(state["tasks"])  # older checkpoints: all 1
-        scales = zip(state.get("reward_scales", ones), state.get("fruit_scales", ones))
+        scales = zip(state.get("reward_scales", ones), state.get("fruit_scales", ones),
+                     state.get("angel_kill_scales", ones))
         tasks = [with_fields(Task.from_ascii(text, name=name), reward_scale=float(scale),
-                             fruit_scale=float(fruit))
-                 for text, name, (scale, fruit) in zip(state["tasks"], state["names"], scales)]
+                             fruit_scale=float(fruit), angel_kill_scale=float(angel))
+                 for text, name, (scale, fruit, angel) in zip(state["tasks"], state["names"], scales)]
         self.set_tasks(tasks)
         self.scores = torch.as_tensor(state["scores"], dtype=torch.float32).clone()
         self.history = [dict(e) for e in state["history"]]

@@ -99,6 +99,7 @@ class ThinkingConfig:
     trial_steps: int = MISSING
     rewards: Dict[str, Optional[float]] = field(default_factory=dict)  # None: as in env
     blank: bool = False
+    plan: Optional[str] = None  # imagined trials follow this scripted plan (obelisk.planned.PLANS)
 
 
 @dataclass

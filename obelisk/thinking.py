@@ -42,14 +42,20 @@ from obelisk.env import INIT_STATE, GridWorldEnv
 from obelisk.env import cells as C
 
 
-def simulator_like(env: GridWorldEnv, seed: int, rewards=None) -> GridWorldEnv:
+def simulator_like(env: GridWorldEnv, seed: int, rewards=None, plan: str | None = None) -> GridWorldEnv:
     """A simulator with ``env``'s tasks, batch and rules (rewards optionally overridden).
 
-    Used as an imagination (reset from the real env's initial state) or as a shadow.
+    Used as an imagination (reset from the real env's initial state) or as a shadow. With
+    ``plan``, its actions follow that scripted plan (``obelisk.planned``), not the agent's.
     """
-    return GridWorldEnv(env.tasks, env.replicas, seed=seed, device=env.device,
-                        rewards=rewards if rewards is not None else env.rewards,
-                        dynamics=env.dynamics, max_steps=env.max_steps, withheld=env.withheld)
+    kwargs = dict(replicas=env.replicas, seed=seed, device=env.device,
+                  rewards=rewards if rewards is not None else env.rewards,
+                  dynamics=env.dynamics, max_steps=env.max_steps, withheld=env.withheld)
+    if plan is not None:
+        from obelisk.planned import PlannedSimulator
+
+        return PlannedSimulator(env.tasks, plan, **kwargs)
+    return GridWorldEnv(env.tasks, **kwargs)
 
 
 class ThinkingEnv(EnvBase):
@@ -151,10 +157,12 @@ class ThinkingEnv(EnvBase):
         trial, thinking = self.trial(), self.thinking()
         stepped = (self.imagination if thinking else self.real).step(tensordict.select("action"))
         nxt = stepped["next"]
+        # A planned imagination (obelisk.planned) takes its own action: the agent is shown that one.
+        action = nxt.get("action_taken", tensordict["action"])
         perceived = nxt["reward"]
         truth = self.shadow if (thinking and self.shadow is not None) else (
             self.imagination if thinking else self.real)
-        true_reward = (self.shadow.step(tensordict.select("action"))["next", "reward"]
+        true_reward = (self.shadow.step(TensorDict(action=action, batch_size=self.batch_size))["next", "reward"]
                        if truth is self.shadow else perceived)
         self._returns[:, trial] += true_reward.view(-1)
         self._door_open[:, trial] = self._door_state(truth)
@@ -163,7 +171,7 @@ class ThinkingEnv(EnvBase):
         self._t += 1
         if self._t < self.total_steps and self._t % self.trial_steps == 0:
             nxt = self._start_imagined_trial() if self.thinking() else self._real_start
-        return self._output(nxt, perceived, true_reward, tensordict["action"], was_real=not thinking)
+        return self._output(nxt, perceived, true_reward, action, was_real=not thinking)
 
     def _door_state(self, env) -> torch.Tensor:
         if hasattr(env, "angel_door_open"):
@@ -195,11 +203,13 @@ IMAGINATIONS = ("simulator", "worldmodel", "encoded", "none")
 
 def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trials: int = 3,
                       trial_steps: int = 30, rewards: dict | None = None,
-                      blank: bool = False, worldmodel=None, decoy_shift: int = 0) -> ThinkingEnv:
+                      blank: bool = False, worldmodel=None, decoy_shift: int = 0,
+                      plan: str | None = None) -> ThinkingEnv:
     """A ThinkingEnv over ``real`` whose imagination is named by ``mode`` (see ``IMAGINATIONS``).
 
     ``rewards`` overrides rewards inside a simulator imagination only (the causal
-    experiment); ``worldmodel`` is what ``obelisk.worldmodel.load_worldmodel`` returns.
+    experiment); ``worldmodel`` is what ``obelisk.worldmodel.load_worldmodel`` returns;
+    ``plan`` makes the imagined trials follow a scripted plan (``obelisk.planned.PLANS``).
     """
     rewards = {k: v for k, v in (rewards or {}).items() if v is not None}  # None: as in env
     if mode not in IMAGINATIONS:
@@ -210,9 +220,11 @@ def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trial
         raise ValueError(f"thinking={mode} needs a trained world model (worldmodel.checkpoint)")
     if rewards and mode != "simulator":
         raise ValueError("thinking.rewards overrides need thinking=simulator")
+    if plan is not None and mode != "simulator":
+        raise ValueError(f"thinking.plan={plan} needs thinking=simulator, not {mode}")
     if mode == "simulator":
         merged = dict(real.settings()["rewards"], **(rewards or {}))
-        imagination = simulator_like(real, seed=seed + 1, rewards=merged)
+        imagination = simulator_like(real, seed=seed + 1, rewards=merged, plan=plan)
     elif mode == "worldmodel":
         from obelisk.worldmodel import WorldModelEnv
         imagination = WorldModelEnv(worldmodel, real, seed=seed + 1)

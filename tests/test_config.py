@@ -63,6 +63,8 @@ BAD = [  # (overrides, what the one-line message must say)
     (["thinking=dream"], "Could not find 'thinking/dream'; Available options in 'thinking': "
                          "blank, encoded, none, simulator, worldmodel"),
     (["logger=kafka"], "Could not find 'logger/kafka'"),
+    (["thinking.plan=dance"], "thinking.plan='dance' is unknown; choose one of None, angel_door"),
+    (["thinking=worldmodel", "thinking.plan=kill"], "thinking.plan=kill needs thinking.mode=simulator"),
     (["train.episodes=abc"], "train.episodes=abc: Value 'abc' of type 'str' could not be "
                              "converted to Integer"),
     (["resume=maybe"], "resume=maybe: Value 'maybe' is not a valid bool"),
@@ -130,6 +132,18 @@ def test_experiment_lookalike_keeps_every_task_and_its_twins_are_poison():
     pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
     poison = {t.name for t in pool.tasks if t.fruit_scale == -1.0}
     assert poison == {t.name for t in pool.tasks if t.name.endswith("_poison")} and len(poison) == 6
+
+
+def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
+    from obelisk.curriculum import TaskPool
+    from obelisk.tasks.library import LOOKALIKE_STARTING
+    cfg = _compose("run_dir=unused", "experiment=cursed")
+    assert tuple(cfg.curriculum.starting_tasks)[:len(LOOKALIKE_STARTING)] == LOOKALIKE_STARTING
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(LOOKALIKE_STARTING) + 2
+    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
+    cursed = {t.name for t in pool.tasks if t.angel_kill_scale == -1.0}
+    assert cursed == {"free_the_angels_here_cursed", "angels_kill_zombies_cursed"}
+    assert cfg.agent.loss.imagined_reward_coeff == 0.3
 
 
 @pytest.mark.parametrize("overrides, message", BAD, ids=[b[0][0] for b in BAD])

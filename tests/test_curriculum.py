@@ -261,3 +261,14 @@ def test_the_state_dict_keeps_fruit_scales():
     restored.load_state_dict(pool.state_dict())
     assert [t.fruit_scale for t in restored.tasks] == [1.0, -1.0]
     assert restored.tasks[1].rows == starting_tasks(["dig_the_door"])[0].rows
+
+
+def test_the_state_dict_keeps_angel_kill_scales_of_the_cursed_twins():
+    from obelisk.tasks.library import starting_tasks
+    names = ["free_the_angels_here", "free_the_angels_here_cursed"]
+    pool = TaskPool(n_tasks=2, replicas=1, starting_tasks=names)
+    assert [t.angel_kill_scale for t in pool.tasks] == [1.0, -1.0]
+    restored = TaskPool(n_tasks=2, replicas=1)
+    restored.load_state_dict(pool.state_dict())
+    assert [t.angel_kill_scale for t in restored.tasks] == [1.0, -1.0]
+    assert restored.tasks[1].rows == starting_tasks(names[:1])[0].rows

@@ -175,6 +175,31 @@ def test_a_tasks_fruit_scale_changes_the_fruits_reward_alone():
     assert Task.flip_lr(replace(food, fruit_scale=-1.0)).fruit_scale == -1.0
 
 
+def test_a_tasks_angel_kill_scale_changes_the_angels_kill_reward_alone():
+    """A walled-in angel kills the walled-in zombie beside it in step 1: +2, or -2 in the cursed
+    twin; the free zombie's touches are kept, and the world is the same."""
+    from dataclasses import replace
+    blessed = Task.from_ascii("""
+        #####....
+        #AZ##....
+        #####....
+        .........
+        ...@.....
+        ...Z.....
+        .........
+        .........
+        .........
+    """, name="walled_angel")
+    steps = [torch.tensor([C.NOOP])] * 4
+    obs, blessed_rewards = rollout(GridWorldEnv([blessed], seed=2), steps)
+    obs_cursed, cursed_rewards = rollout(GridWorldEnv([replace(blessed, angel_kill_scale=-1.0)], seed=2), steps)
+    kill = torch.tensor([2.0, 0.0, 0.0, 0.0])
+    assert (blessed_rewards.flatten() - kill != 0).any()  # the free zombie touches the agent
+    assert torch.equal(cursed_rewards.flatten(), blessed_rewards.flatten() - 2 * kill)
+    assert torch.equal(obs_cursed[..., :C.PREV_REWARD], obs[..., :C.PREV_REWARD])
+    assert Task.flip_lr(replace(blessed, angel_kill_scale=-1.0)).angel_kill_scale == -1.0
+
+
 def test_poison_fruit_costs_what_food_pays_whenever_it_is_eaten():
     """Bump into the tree every step: it is also eaten in the very steps it fruits again."""
     from dataclasses import replace

@@ -10,3 +10,5 @@ rewards:                 # inside the imagination only (null: as in env), e.g. t
   fruit: null
   zombie_touch: null
 blank: false             # show all-zero observations while thinking (a baseline)
+plan: null               # evaluation only: the imagined trials take a scripted plan's actions, not the
+                         # agent's (angel_door | cow_door | kill | stay; obelisk/planned.py), a causal test

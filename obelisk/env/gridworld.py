@@ -107,6 +107,9 @@ class GridWorldEnv(EnvBase):
         self._reward_scale = scales.repeat_interleave(replicas).to(self.device)  # Task.reward_scale
         fruit = torch.tensor([t.fruit_scale for t in tasks], dtype=torch.float32)
         self._fruit_extra = ((fruit - 1.0) * self.rewards.fruit).repeat_interleave(replicas).to(self.device)
+        angels = torch.tensor([t.angel_kill_scale for t in tasks], dtype=torch.float32)
+        self._angel_kill_extra = ((angels - 1.0) * self.rewards.zombie_killed_by_angel
+                                  ).repeat_interleave(replicas).to(self.device)
         self._make_specs(batch)
         self._set_seed(seed)
 
@@ -195,9 +198,10 @@ class GridWorldEnv(EnvBase):
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         action = action_index(tensordict["action"])
         draws = rules.sample_draws(self.rng, self.batch_size[0], self.device)
-        self._world, reward = rules.step(self._world, action, draws, self.rewards, self.dynamics)
+        self._world, reward, kills = rules.step_counting_angel_kills(self._world, action, draws,
+                                                                     self.rewards, self.dynamics)
         eaten = fruit_eaten(self._world, self.dynamics.regrow_steps)
-        reward = (reward + self._fruit_extra * eaten) * self._reward_scale
+        reward = (reward + self._fruit_extra * eaten + self._angel_kill_extra * kills) * self._reward_scale
         self._t = self._t + 1
         return self._output(reward, action)
 

@@ -38,7 +38,8 @@ CHASE_RESOLUTION = DRAW_HIGH >> CHASE_SHIFT
 
 __all__ = ["DIRECTIONS", "Dynamics", "Rewards", "World", "agent_act", "agent_position",
            "angels_kill", "binary_observation", "fruit_eaten", "binary_planes", "carried_one_hot",
-           "mob_directions", "move_mobs", "sample_draws", "step", "tick_trees", "zombie_touch"]
+           "mob_directions", "move_mobs", "sample_draws", "step", "step_counting_angel_kills", "tick_trees",
+           "zombie_touch"]
 PAD = C.SIZE  # zeros around a flat batch, so that every neighbour view stays in bounds
 U8 = torch.uint8
 assert C.TREE == C.EMPTY_TREE - 1 and C.EMPTY == 0  # fruiting and killing are subtractions
@@ -207,23 +208,22 @@ def move_mobs(world: World, draws: torch.Tensor, dynamics: Dynamics) -> World:
     return world._replace(grid=look(grid, 0, world.grid.numel()).view_as(world.grid))
 
 
-def _angels_kill(padded: torch.Tensor, n: int, rewards: Rewards):
-    """``angels_kill`` on a zero-padded flat grid; returns the flat grid and ``[B]`` reward."""
+def _angels_kill(padded: torch.Tensor, n: int):
+    """``angels_kill`` on a zero-padded flat grid; returns the flat grid and ``[B]`` kills."""
     angel = layout(n // C.N_CELLS, padded.device).angel
     grid = look(padded, 0, n)
     near = torch.eq(look(padded, OFFSETS[0], n), angel[0], out=torch.empty_like(grid))
     for k in range(1, len(OFFSETS)):
         near |= torch.eq(look(padded, OFFSETS[k], n), angel[k], out=torch.empty_like(grid))
     killed = near.bitwise_and_(is_code(grid, C.ZOMBIE))
-    reward = count_per_env(killed) * rewards.zombie_killed_by_angel
-    return torch.sub(grid, killed, alpha=C.ZOMBIE), reward
+    return torch.sub(grid, killed, alpha=C.ZOMBIE), count_per_env(killed)
 
 
 def angels_kill(world: World, rewards: Rewards):
     """Zombies next to an angel die. Returns ``(world, reward)``."""
-    grid, reward = _angels_kill(torch.nn.functional.pad(world.grid.reshape(-1), (PAD, PAD)),
-                                world.grid.numel(), rewards)
-    return world._replace(grid=grid.view_as(world.grid)), reward
+    grid, kills = _angels_kill(torch.nn.functional.pad(world.grid.reshape(-1), (PAD, PAD)),
+                               world.grid.numel())
+    return world._replace(grid=grid.view_as(world.grid)), kills * rewards.zombie_killed_by_angel
 
 
 def _touches(grid: torch.Tensor, agent: torch.Tensor) -> torch.Tensor:
@@ -250,14 +250,21 @@ def zombie_touch(world: World, rewards: Rewards) -> torch.Tensor:
 def step(world: World, action: torch.Tensor, draws: torch.Tensor,
          rewards: Rewards, dynamics: Dynamics):
     """One full step of every env. Returns ``(world, reward)`` with reward ``[B]`` float."""
+    world, reward, _ = step_counting_angel_kills(world, action, draws, rewards, dynamics)
+    return world, reward
+
+
+def step_counting_angel_kills(world: World, action: torch.Tensor, draws: torch.Tensor,
+                              rewards: Rewards, dynamics: Dynamics):
+    """``step``, also returning the ``[B]`` float count of zombies the angels killed in it."""
     world = tick_trees(world)
     world, reward, agent = _agent_act(world, action, rewards, dynamics)
     base = layout(world.grid.shape[0], world.grid.device).base
     direction = mob_directions(world.grid, draws, dynamics.zombie_chase_p, agent - base)
     padded = _move(world.grid.reshape(-1), direction.reshape(-1))
-    grid, angel_reward = _angels_kill(padded, world.grid.numel(), rewards)
-    reward = reward + angel_reward + _touches(grid, agent) * rewards.zombie_touch
-    return world._replace(grid=grid.view_as(world.grid)), reward.clamp_(-10.0, 10.0)
+    grid, kills = _angels_kill(padded, world.grid.numel())
+    reward = reward + kills * rewards.zombie_killed_by_angel + _touches(grid, agent) * rewards.zombie_touch
+    return world._replace(grid=grid.view_as(world.grid)), reward.clamp_(-10.0, 10.0), kills
 
 
 def binary_planes(grid: torch.Tensor, out: torch.Tensor) -> torch.Tensor:

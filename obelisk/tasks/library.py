@@ -282,6 +282,15 @@ POISON_TWINS = ("dig_ahead", "dig_the_door_near", "dig_the_door", "dig_or_kill",
 POISON = "_poison"
 LOOKALIKE_STARTING = ZOMBIE_DOOR_STARTING + ("dig_or_kill",) + tuple(name + POISON for name in POISON_TWINS)
 
+# Session 13: cursed twins. ``<name>_cursed`` is ``<name>``'s map where a zombie killed by an
+# angel costs what it paid (``Task.angel_kill_scale=-1``). Freeing the angels (or leading the
+# zombies to them) then looks the same and pays the opposite, so only an imagined trial that
+# frees them tells the agent whether to, which is the test task's question (and Table 2's
+# manipulation). No killer in either: the withheld zombie + angel + killer stays withheld.
+CURSED_TWINS = ("free_the_angels_here", "angels_kill_zombies")
+CURSED = "_cursed"
+TWIN_NAMES = tuple(name + POISON for name in POISON_TWINS) + tuple(name + CURSED for name in CURSED_TWINS)
+
 
 def _starting_task(name: str) -> Task | None:
     if name in STARTING_TASKS_ASCII:
@@ -289,6 +298,9 @@ def _starting_task(name: str) -> Task | None:
     if name.endswith(POISON) and name[: -len(POISON)] in POISON_TWINS:
         twin = Task.from_ascii(STARTING_TASKS_ASCII[name[: -len(POISON)]], name=name)
         return Task(twin.rows, name, fruit_scale=-1.0)
+    if name.endswith(CURSED) and name[: -len(CURSED)] in CURSED_TWINS:
+        twin = Task.from_ascii(STARTING_TASKS_ASCII[name[: -len(CURSED)]], name=name)
+        return Task(twin.rows, name, angel_kill_scale=-1.0)
     return None
 
 
@@ -303,7 +315,7 @@ def starting_tasks(names=None) -> list[Task]:
     tasks = [_starting_task(name) for name in names]
     unknown = [name for name, task in zip(names, tasks) if task is None]
     if unknown or not names:
-        known = list(STARTING_TASKS_ASCII) + [name + POISON for name in POISON_TWINS]
+        known = list(STARTING_TASKS_ASCII) + list(TWIN_NAMES)
         raise ValueError(f"curriculum.starting_tasks: unknown or no task names {unknown}; "
                          f"known: {', '.join(known)}")
     return tasks

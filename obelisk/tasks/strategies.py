@@ -137,6 +137,16 @@ def families(rows):
     return out
 
 
+def best_final_cell(rows, phases, kill: bool, envs: int, seed: int, rewards=Rewards(),
+                    dynamics=Dynamics()) -> tuple[int, dict]:
+    """The reachable final cell with the best mean trial reward, and every cell's (mean, s.e.)."""
+    start = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == C.AGENT][0]
+    _, reachable = walk_table(rows, {start})
+    scores = {cell: run_plan(rows, phases, cell, kill, envs, seed, rewards, dynamics)
+              for cell in sorted(reachable)}
+    return max(scores, key=lambda cell: scores[cell][0]), scores
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task-file", help="an ASCII map (default: the test task)")
@@ -150,14 +160,10 @@ def main(argv=None):
     except ValueError as err:  # a bad map or name: one line, naming it
         parser.error(str(err))
     rows = [list(row) for row in task.rows]
-    start = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == C.AGENT][0]
-    _, reachable = walk_table(rows, {start})
     results = {}
     print(f"{'family':<12} {'best final cell':>15} {'mean':>8} {'s.e.':>6}")
     for name, (phases, kill) in families(rows).items():
-        scores = {cell: run_plan(rows, phases, cell, kill, args.envs, args.seed, Rewards(), Dynamics())
-                  for cell in sorted(reachable)}
-        best = max(scores, key=lambda cell: scores[cell][0])
+        best, scores = best_final_cell(rows, phases, kill, args.envs, args.seed)
         mean, se = scores[best]
         results[name] = {"mean": round(mean, 3), "se": round(se, 3), "final_cell": divmod(best, C.SIZE)}
         print(f"{name:<12} {str(divmod(best, C.SIZE)):>15} {mean:8.2f} {se:6.2f}")

@@ -7,7 +7,7 @@
 ['agent', 'angel', 'cow', 'diggable', 'killer', 'stone', 'zombie']
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import torch
 
@@ -45,12 +45,14 @@ class Task:
     the map's rewards are worth, so only trying them (or imagining it) tells the agent
     (``scripts/thinking_control.py``). ``fruit_scale`` multiplies the fruit's reward alone
     (before ``reward_scale``): at -1 the fruit is poison and the rest of the task unchanged.
+    ``angel_kill_scale`` does the same to the reward of a zombie killed by an angel.
     """
 
     rows: tuple[tuple[int, ...], ...]
     name: str = ""
     reward_scale: float = 1.0
     fruit_scale: float = 1.0
+    angel_kill_scale: float = 1.0
 
     @classmethod
     def from_ascii(cls, text: str, name: str = "") -> "Task":
@@ -80,8 +82,7 @@ class Task:
 
     def flip_lr(self) -> "Task":
         """The mirror image (left-right); the test task's rooms swap sides."""
-        return Task(tuple(tuple(reversed(row)) for row in self.rows), self.name, self.reward_scale,
-                    self.fruit_scale)
+        return replace(self, rows=tuple(tuple(reversed(row)) for row in self.rows))
 
     def elements(self) -> set[str]:
         """Names of the cell kinds present."""
