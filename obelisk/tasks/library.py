@@ -201,6 +201,34 @@ STARTING_TASKS_ASCII = {
         .........
         .Z.....Z.
     """,
+    # free_the_angels_here without its hideout (session 14, ``experiment=angels_open``). There the
+    # agent picked the door, stepped into the doorway and dropped the block below itself: sealed
+    # in, 0.00 every trial, the angels never out. Here the stone right of the door is open, so
+    # the doorway has two cells outside it and one carried block cannot seal it. Scripted plans
+    # (scripts/test_task_strategies.py): freeing +1.24, staying -14.85. Both ways round, as
+    # the test task is flipped at evaluation.
+    "free_the_angels_open": """
+        AAAA#..C.
+        AAAA#....
+        ###P.D###
+        .........
+        ....@....
+        .........
+        .Z.....Z.
+        .........
+        .Z.....Z.
+    """,
+    "free_the_angels_open_mirror": """
+        .C..#AAAA
+        ....#AAAA
+        ###D.P###
+        .........
+        ....@....
+        .........
+        .Z.....Z.
+        .........
+        .Z.....Z.
+    """,
     # dig_the_door with the test task's zombies and cow (session 10, ``experiment=zombie_door``):
     # the layout set's agent digs the door alone but, with zombies about, leaves the killer
     # where it lies (docs/results.md, session 9). Allowed: zombie + killer, no angel. It and
@@ -287,7 +315,11 @@ LOOKALIKE_STARTING = ZOMBIE_DOOR_STARTING + ("dig_or_kill",) + tuple(name + POIS
 # zombies to them) then looks the same and pays the opposite, so only an imagined trial that
 # frees them tells the agent whether to, which is the test task's question (and Table 2's
 # manipulation). No killer in either: the withheld zombie + angel + killer stays withheld.
-CURSED_TWINS = ("free_the_angels_here", "angels_kill_zombies")
+# Session 14: on the open maps an angel's kill costs twice what it paid (scale -2). At -1
+# freeing still beats staying there (-12.18 against -14.45, scripted), so the curse would ask
+# nothing; at -2 freeing scores -19.01 and staying is the better plan.
+CURSED_TWINS = {"free_the_angels_here": -1.0, "angels_kill_zombies": -1.0,
+                "free_the_angels_open": -2.0, "free_the_angels_open_mirror": -2.0}  # name: angel_kill_scale
 CURSED = "_cursed"
 TWIN_NAMES = tuple(name + POISON for name in POISON_TWINS) + tuple(name + CURSED for name in CURSED_TWINS)
 
@@ -300,7 +332,7 @@ def _starting_task(name: str) -> Task | None:
         return Task(twin.rows, name, fruit_scale=-1.0)
     if name.endswith(CURSED) and name[: -len(CURSED)] in CURSED_TWINS:
         twin = Task.from_ascii(STARTING_TASKS_ASCII[name[: -len(CURSED)]], name=name)
-        return Task(twin.rows, name, angel_kill_scale=-1.0)
+        return Task(twin.rows, name, angel_kill_scale=CURSED_TWINS[name[: -len(CURSED)]])
     return None
 
 

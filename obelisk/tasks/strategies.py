@@ -19,6 +19,7 @@ The last line is JSON.
 import argparse
 import json
 from collections import deque
+from dataclasses import asdict, replace
 
 import torch
 
@@ -147,6 +148,18 @@ def best_final_cell(rows, phases, kill: bool, envs: int, seed: int, rewards=Rewa
     return max(scores, key=lambda cell: scores[cell][0]), scores
 
 
+def task_rewards(task, rewards: Rewards = Rewards()) -> Rewards:
+    """The rewards ``task`` gives: its fruit and angel-kill scales, then its reward scale.
+
+    >>> from obelisk.tasks.library import starting_tasks
+    >>> task_rewards(starting_tasks(["free_the_angels_open_cursed"])[0]).zombie_killed_by_angel
+    -4.0
+    """
+    scaled = replace(rewards, fruit=rewards.fruit * task.fruit_scale,
+                     zombie_killed_by_angel=rewards.zombie_killed_by_angel * task.angel_kill_scale)
+    return Rewards(**{k: v * task.reward_scale for k, v in asdict(scaled).items()})
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task-file", help="an ASCII map (default: the test task)")
@@ -163,7 +176,7 @@ def main(argv=None):
     results = {}
     print(f"{'family':<12} {'best final cell':>15} {'mean':>8} {'s.e.':>6}")
     for name, (phases, kill) in families(rows).items():
-        best, scores = best_final_cell(rows, phases, kill, args.envs, args.seed)
+        best, scores = best_final_cell(rows, phases, kill, args.envs, args.seed, task_rewards(task))
         mean, se = scores[best]
         results[name] = {"mean": round(mean, 3), "se": round(se, 3), "final_cell": divmod(best, C.SIZE)}
         print(f"{name:<12} {str(divmod(best, C.SIZE)):>15} {mean:8.2f} {se:6.2f}")
