@@ -146,6 +146,18 @@ def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
     assert cfg.agent.loss.imagined_reward_coeff == 0.3
 
 
+def test_experiment_angels_open_swaps_the_sealable_map_for_the_open_ones():
+    from obelisk.curriculum import TaskPool
+    cfg = _compose("run_dir=unused", "experiment=angels_open")
+    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
+    scales = {t.name: t.angel_kill_scale for t in pool.tasks}
+    assert not any(name.startswith("free_the_angels_here") for name in scales)
+    assert {name: scale for name, scale in scales.items() if name.startswith("free_the_angels_open")} == {
+        "free_the_angels_open": 1.0, "free_the_angels_open_mirror": 1.0,
+        "free_the_angels_open_cursed": -2.0, "free_the_angels_open_mirror_cursed": -2.0}
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(pool.tasks) == 23
+
+
 @pytest.mark.parametrize("overrides, message", BAD, ids=[b[0][0] for b in BAD])
 def test_a_bad_input_fails_at_start_in_one_line(overrides, message):
     line = error_of(*overrides)

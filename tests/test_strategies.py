@@ -4,14 +4,14 @@ from pathlib import Path
 
 from obelisk.env.rules import Dynamics, Rewards
 from obelisk.tasks.library import starting_tasks
-from obelisk.tasks.strategies import door_of, families, run_plan
+from obelisk.tasks.strategies import door_of, families, run_plan, task_rewards
 from obelisk.tasks.task import load_task_file, test_task
 from obelisk.env import cells as C
 
 
-def mean_reward(rows, family: str, final: tuple[int, int], envs: int = 300) -> float:
+def mean_reward(rows, family: str, final: tuple[int, int], envs: int = 300, rewards=Rewards()) -> float:
     phases, kill = families(rows)[family]
-    return run_plan(rows, phases, final[0] * C.SIZE + final[1], kill, envs, 0, Rewards(), Dynamics())[0]
+    return run_plan(rows, phases, final[0] * C.SIZE + final[1], kill, envs, 0, rewards, Dynamics())[0]
 
 
 def test_doors_are_found_from_the_mobs_behind_them():
@@ -46,3 +46,13 @@ def test_on_free_the_angels_here_picking_their_door_beats_staying():
     rows = starting_tasks(["free_the_angels_here"])[0].rows
     assert set(families(rows)) == {"stay", "angel_door"}
     assert mean_reward(rows, "angel_door", (3, 2)) > mean_reward(rows, "stay", (3, 0)) + 10.0
+
+
+def test_on_the_open_maps_freeing_the_angels_pays_and_under_the_curse_it_costs():
+    # Session 14: at the best final cell of both plans (the notch right of the door).
+    for name in ("free_the_angels_open", "free_the_angels_open_mirror"):
+        blessed, cursed = starting_tasks([name, name + "_cursed"])
+        rows = blessed.rows
+        staying = mean_reward(rows, "stay", (2, 4))
+        assert mean_reward(rows, "angel_door", (2, 4), rewards=task_rewards(blessed)) > staying + 10.0
+        assert mean_reward(rows, "angel_door", (2, 4), rewards=task_rewards(cursed)) < staying - 2.0

@@ -123,3 +123,28 @@ def test_digging_to_the_trees_among_zombies_beats_every_scripted_plan_without_it
     best_other = max(run_plan(rows, phases, cell, kill, envs, 0, Rewards(), Dynamics())[0]
                      for phases, kill in families(rows).values() for cell in (35, 40, 72))
     assert total.mean() > best_other + 10, (total.mean(), best_other)
+
+
+@pytest.mark.parametrize("name, side, sealed", [("free_the_angels_here", "left", True),
+                                                ("free_the_angels_open", "left", False),
+                                                ("free_the_angels_open_mirror", "right", False)])
+def test_one_carried_block_seals_the_old_doorway_but_not_the_open_maps(name, side, sealed):
+    # free_the_angels_here's hideout (session 14): step onto the door (picking it), drop it
+    # below. Can a zombie then walk (through anything but blocks) to a cell next to the agent?
+    from collections import deque
+    from scenarios import DROP_DOWN, LEFT, RIGHT, UP, make_env, play
+    from obelisk.tasks.library import starting_tasks
+    from obelisk.tasks.strategies import WALLS, neighbours
+    env = make_env(starting_tasks([name])[0].to_ascii())
+    play(env, [UP, LEFT if side == "left" else RIGHT, UP, DROP_DOWN])
+    grid, door = env.world.grid[0], 2 * C.SIZE + (3 if side == "left" else 5)
+    assert grid.flatten()[door] == C.AGENT and grid.flatten()[door + C.SIZE] == C.PICKABLE
+    flat = grid.flatten().tolist()
+    reached = {i for i, code in enumerate(flat) if code == C.ZOMBIE}
+    queue = deque(reached)
+    while queue:
+        for _, nxt in neighbours(queue.popleft()):
+            if nxt not in reached and flat[nxt] not in WALLS + (C.AGENT,):
+                reached.add(nxt)
+                queue.append(nxt)
+    assert any(n in reached for _, n in neighbours(door)) is not sealed
