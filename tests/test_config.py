@@ -146,15 +146,15 @@ def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
     assert cfg.agent.loss.imagined_reward_coeff == 0.3
 
 
-def test_experiment_angels_open_swaps_the_sealable_map_for_the_open_ones():
+@pytest.mark.parametrize("experiment, maps", [("angels_open", "free_the_angels_open"),
+                                              ("angels_wide", "free_the_angels_wide")])
+def test_experiments_angels_open_and_wide_swap_the_sealable_map_for_theirs(experiment, maps):
     from obelisk.curriculum import TaskPool
-    cfg = _compose("run_dir=unused", "experiment=angels_open")
+    cfg = _compose("run_dir=unused", f"experiment={experiment}")
     pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
     scales = {t.name: t.angel_kill_scale for t in pool.tasks}
-    assert not any(name.startswith("free_the_angels_here") for name in scales)
-    assert {name: scale for name, scale in scales.items() if name.startswith("free_the_angels_open")} == {
-        "free_the_angels_open": 1.0, "free_the_angels_open_mirror": 1.0,
-        "free_the_angels_open_cursed": -2.0, "free_the_angels_open_mirror_cursed": -2.0}
+    freeing = {name: scale for name, scale in scales.items() if name.startswith("free_the_angels")}
+    assert freeing == {maps: 1.0, maps + "_mirror": 1.0, maps + "_cursed": -2.0, maps + "_mirror_cursed": -2.0}
     assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(pool.tasks) == 23
 
 

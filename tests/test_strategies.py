@@ -48,11 +48,35 @@ def test_on_free_the_angels_here_picking_their_door_beats_staying():
     assert mean_reward(rows, "angel_door", (3, 2)) > mean_reward(rows, "stay", (3, 0)) + 10.0
 
 
-def test_on_the_open_maps_freeing_the_angels_pays_and_under_the_curse_it_costs():
+def test_on_the_open_and_wide_maps_freeing_the_angels_pays_and_under_the_curse_it_costs():
     # Session 14: at the best final cell of both plans (the notch right of the door).
-    for name in ("free_the_angels_open", "free_the_angels_open_mirror"):
+    for name in ("free_the_angels_open", "free_the_angels_open_mirror", "free_the_angels_wide"):
         blessed, cursed = starting_tasks([name, name + "_cursed"])
         rows = blessed.rows
         staying = mean_reward(rows, "stay", (2, 4))
         assert mean_reward(rows, "angel_door", (2, 4), rewards=task_rewards(blessed)) > staying + 10.0
         assert mean_reward(rows, "angel_door", (2, 4), rewards=task_rewards(cursed)) < staying - 2.0
+
+
+def test_on_the_wide_map_holding_the_doorway_costs_more_than_freeing_or_staying():
+    # What free_the_angels_open's agent learnt: pick the door, drop it below, stay in the doorway.
+    import torch
+    from obelisk.env import rules
+    from obelisk.env.rules import World
+    from scenarios import DROP_DOWN, LEFT, UP
+
+    def holding(name, envs=300):
+        rows = starting_tasks([name])[0].rows
+        grid = torch.tensor(rows, dtype=torch.uint8).expand(envs, -1, -1).clone()
+        world, total = World(grid, torch.zeros(envs, dtype=torch.uint8), torch.zeros_like(grid)), 0.0
+        generator = torch.Generator().manual_seed(0)
+        for action in [UP, LEFT, UP, DROP_DOWN] + [0] * 26:
+            world, reward = rules.step(world, torch.full((envs,), action), rules.sample_draws(generator, envs),
+                                       Rewards(), Dynamics())
+            total += reward.mean().item()
+        return total, rows
+    open_hold, open_rows = holding("free_the_angels_open")
+    wide_hold, wide_rows = holding("free_the_angels_wide")
+    assert open_hold > mean_reward(open_rows, "stay", (2, 4)) + 3.0  # the open map's hideout
+    assert wide_hold < mean_reward(wide_rows, "stay", (2, 4)) - 3.0
+    assert wide_hold < mean_reward(wide_rows, "angel_door", (2, 4)) - 15.0

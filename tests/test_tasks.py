@@ -127,7 +127,9 @@ def test_digging_to_the_trees_among_zombies_beats_every_scripted_plan_without_it
 
 @pytest.mark.parametrize("name, side, sealed", [("free_the_angels_here", "left", True),
                                                 ("free_the_angels_open", "left", False),
-                                                ("free_the_angels_open_mirror", "right", False)])
+                                                ("free_the_angels_open_mirror", "right", False),
+                                                ("free_the_angels_wide", "left", False),
+                                                ("free_the_angels_wide_mirror", "right", False)])
 def test_one_carried_block_seals_the_old_doorway_but_not_the_open_maps(name, side, sealed):
     # free_the_angels_here's hideout (session 14): step onto the door (picking it), drop it
     # below. Can a zombie then walk (through anything but blocks) to a cell next to the agent?

@@ -229,6 +229,33 @@ STARTING_TASKS_ASCII = {
         .........
         .Z.....Z.
     """,
+    # free_the_angels_open's agent held the doorway instead (session 14): it picked the door,
+    # dropped it below and had one exit left (-10.04 scripted; freeing +1.24, but cursed -19.4,
+    # so over the twins freeing paid no more than holding). Here the doorway has three cells
+    # outside it (the room is narrowed to keep them out of it): holding it scores -19.43 at best,
+    # staying beside it -14.37, freeing -0.54. ``experiment=angels_wide``.
+    "free_the_angels_wide": """
+        AAAA#..C.
+        ###A#....
+        ##.P.D###
+        .........
+        ....@....
+        .........
+        .Z.....Z.
+        .........
+        .Z.....Z.
+    """,
+    "free_the_angels_wide_mirror": """
+        .C..#AAAA
+        ....#A###
+        ###D.P.##
+        .........
+        ....@....
+        .........
+        .Z.....Z.
+        .........
+        .Z.....Z.
+    """,
     # dig_the_door with the test task's zombies and cow (session 10, ``experiment=zombie_door``):
     # the layout set's agent digs the door alone but, with zombies about, leaves the killer
     # where it lies (docs/results.md, session 9). Allowed: zombie + killer, no angel. It and
@@ -315,11 +342,12 @@ LOOKALIKE_STARTING = ZOMBIE_DOOR_STARTING + ("dig_or_kill",) + tuple(name + POIS
 # zombies to them) then looks the same and pays the opposite, so only an imagined trial that
 # frees them tells the agent whether to, which is the test task's question (and Table 2's
 # manipulation). No killer in either: the withheld zombie + angel + killer stays withheld.
-# Session 14: on the open maps an angel's kill costs twice what it paid (scale -2). At -1
+# Session 14: on the open and wide maps an angel's kill costs twice what it paid (scale -2). At -1
 # freeing still beats staying there (-12.18 against -14.45, scripted), so the curse would ask
 # nothing; at -2 freeing scores -19.01 and staying is the better plan.
 CURSED_TWINS = {"free_the_angels_here": -1.0, "angels_kill_zombies": -1.0,
-                "free_the_angels_open": -2.0, "free_the_angels_open_mirror": -2.0}  # name: angel_kill_scale
+                "free_the_angels_open": -2.0, "free_the_angels_open_mirror": -2.0,
+                "free_the_angels_wide": -2.0, "free_the_angels_wide_mirror": -2.0}  # name: angel_kill_scale
 CURSED = "_cursed"
 TWIN_NAMES = tuple(name + POISON for name in POISON_TWINS) + tuple(name + CURSED for name in CURSED_TWINS)
 
