@@ -78,7 +78,7 @@ class TaskPool:
                  withheld: Sequence[str] | None = DEFAULT_WITHHELD, baseline: str = "first_trial",
                  keep_starting: int = 0, starting_tasks: Sequence[str] | None = None,
                  warmup_episodes: int = 0, warmup_tasks: Sequence[str] | None = None,
-                 warmup_thinking: str | None = None, seed: int = 0):
+                 warmup_thinking: str | None = None, random_flip: bool = False, seed: int = 0):
         if baseline not in BASELINES:
             raise ValueError(f"curriculum.baseline={baseline!r} is unknown; choose from {', '.join(BASELINES)}")
         if n_tasks < 1 or replicas < 1 or generate_every < 1 or not 0 <= replace_fraction <= 1:
@@ -93,6 +93,7 @@ class TaskPool:
         self.pretrain_episodes, self.generate_every = pretrain_episodes, generate_every
         self.replace_fraction, self.baseline = replace_fraction, baseline
         self.withheld = tuple(str(name) for name in (withheld or ()))  # hydra gives a ListConfig
+        self.random_flip = bool(random_flip)  # mirror each training env's task with p 0.5 per episode
         self.rng = torch.Generator().manual_seed(int(seed))
         self.tasks: list[Task] = []
         self.set_tasks(tile(library.starting_tasks(starting_tasks), n_tasks))

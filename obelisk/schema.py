@@ -89,6 +89,7 @@ class CurriculumConfig:
     warmup_episodes: int = 0
     warmup_tasks: Optional[List[str]] = None
     warmup_thinking: Optional[str] = None  # None: thinking.train_mode
+    random_flip: bool = False  # mirror each training env's task left-right with p 0.5 (session 14)
 
 
 @dataclass

@@ -345,3 +345,19 @@ def test_imagined_reward_coeff_counts_the_imagined_trials_once_and_the_real_tria
     torch.testing.assert_close(loss_reward[:, real], rollout["next", "reward"][:, real])
     plain = AgentTrainer(smoke_cfg(), str(tmp_path / "p.pt"))
     assert plain._loss_reward(rollout) is rollout["next", "reward"]
+
+
+@pytest.mark.parametrize("flip", [False, True])
+def test_curriculum_random_flip_mirrors_some_training_envs_and_the_imagination_with_them(smoke_cfg, tmp_path, flip):
+    """``curriculum.random_flip``: each env's start is its task or the task's mirror image, and
+    the imagined trials start from the same map as the real one."""
+    trainer = AgentTrainer(smoke_cfg(f"curriculum.random_flip={flip}"), str(tmp_path / "f.pt"))
+    tasks = [t for t in trainer.pool.tasks_for(0)]
+    env = trainer._thinking_env(tasks, seed=3).base_env
+    env.reset()
+    start = env.real.initial_state()["grid"]
+    task_grid = torch.stack([t.grid() for t in tasks]).repeat_interleave(trainer.pool.replicas, 0)
+    mirrored = (start != task_grid).flatten(1).any(1) & (start == task_grid.flip(-1)).flatten(1).all(1)
+    assert bool(mirrored.any()) is flip
+    assert ((start == task_grid).flatten(1).all(1) | mirrored).all()
+    assert torch.equal(env.imagination.world.grid, start)
