@@ -65,7 +65,21 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
         "real_minus_first": [round(float(gain.mean()), 4), round(float(_standard_error(gain)), 4)],
         "outcomes": recorder.summary() if recorder is not None else None,
         "door_after_imagined": door_after_imagined(final["trial_door_open"]) if has_door else None,
+        "door_by_side": door_by_side(final["trial_door_open"], real.flipped()) if has_door and real.random_flip else None,
     }
+
+
+def door_by_side(door_open: torch.Tensor, flipped: torch.Tensor) -> dict:
+    """P(door open) per trial among the envs that play the map as drawn and among the mirrored
+    ones, with the envs counted: an agent that digs one side only shows here (session 14).
+
+    >>> door_by_side(torch.tensor([[True, True], [False, True], [False, False]]), torch.tensor([False, False, True]))
+    {'as_drawn': [[0.5, 1.0], 2], 'mirrored': [[0.0, 0.0], 1]}
+    """
+    def share(mask):
+        n = int(mask.sum())
+        return [[round(v, 4) for v in door_open[mask].float().mean(0).tolist()] if n else None, n]
+    return {"as_drawn": share(~flipped), "mirrored": share(flipped)}
 
 
 def door_after_imagined(door_open: torch.Tensor) -> dict | None:
@@ -120,7 +134,20 @@ def results_table(results: list[dict]) -> str:
             ["n/a" if v is None else f"{v:.3f}" for v in doors] + \
             ["{:+.2f} ± {:.2f}".format(*r["real_minus_first"]) if "real_minus_first" in r else "n/a"]
         rows.append("| " + " | ".join(cells) + " |")
-    return "\n".join(rows) + "\n" + repeats_table(results) + outcomes_table(results)
+    return "\n".join(rows) + "\n" + repeats_table(results) + sides_table(results) + outcomes_table(results)
+
+
+def sides_table(results: list[dict]) -> str:
+    """P(door open) per trial on the map as drawn and on its mirror image (randomly flipped runs)."""
+    rows = [r for r in results if r.get("door_by_side")]
+    if not rows:
+        return ""
+    lines = ["", "| thinking | P(door) per trial, map as drawn (envs) | mirrored (envs) |", "|---|---|---|"]
+    for r in rows:
+        cells = ["n/a" if p is None else f"{' / '.join(f'{v:.3f}' for v in p)} ({n})"
+                 for p, n in (r["door_by_side"]["as_drawn"], r["door_by_side"]["mirrored"])]
+        lines.append("| " + " | ".join([r["thinking"]] + cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def repeats_table(results: list[dict]) -> str:

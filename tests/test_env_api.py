@@ -128,6 +128,8 @@ def test_random_flip_flips_about_half():
     assert 0.4 < share < 0.6
     doors = env._doors.flatten(1).nonzero()[:, 1] % C.SIZE  # each env's angel door column
     assert torch.equal(doors == 5, torch.tensor([m == flipped for m in maps]))  # (2, 3) flips to (2, 5)
+    assert torch.equal(env.flipped(), torch.tensor([m == flipped for m in maps]))
+    assert not GridWorldEnv([test_task()], replicas=4).flipped().any()
 
 
 def test_withheld_tasks_raise_naming_the_task():

@@ -64,6 +64,15 @@ def test_results_table_says_whether_the_real_trial_repeats_an_imagined_door():
     assert "| simulator | 0.500 (2) | n/a (0) |" in results_table([row]).splitlines()
 
 
+def test_results_table_shows_each_side_of_the_flipped_test_task():
+    from obelisk.evaluate import results_table
+
+    row = {"thinking": "simulator", "trial_reward": [0.0] * 2, "door_open": [0.5, 0.5],
+           "real_minus_first": [0.0, 0.0],
+           "door_by_side": {"as_drawn": [[1.0, 0.75], 4], "mirrored": [None, 0]}}
+    assert "| simulator | 1.000 / 0.750 (4) | n/a (0) |" in results_table([row]).splitlines()
+
+
 def test_evaluating_on_a_training_pool_plays_every_pool_task(smoke_cfg, tmp_path):
     from obelisk.evaluate import evaluate_stage
 

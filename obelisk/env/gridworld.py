@@ -103,6 +103,7 @@ class GridWorldEnv(EnvBase):
         self._world = self._initial = self._task_world
         self._doors = self._initial_doors = self._task_doors
         self._t = torch.zeros(batch, dtype=torch.long, device=self.device)
+        self._flipped = torch.zeros(batch, dtype=torch.bool, device=self.device)
         scales = torch.tensor([t.reward_scale for t in tasks], dtype=torch.float32)
         self._reward_scale = scales.repeat_interleave(replicas).to(self.device)  # Task.reward_scale
         fruit = torch.tensor([t.fruit_scale for t in tasks], dtype=torch.float32)
@@ -156,6 +157,11 @@ class GridWorldEnv(EnvBase):
         """``[B]`` bool: has any cell of the angels' door been destroyed? (False without one)."""
         return (self._doors & (self._world.grid != C.DIGGABLE)).flatten(1).any(1)
 
+    def flipped(self) -> torch.Tensor:
+        """``[B]`` bool: does each env's episode play its task's mirror image (``random_flip``)?
+        False after a reset from a given ``init_state``."""
+        return self._flipped
+
     def has_angel_door(self) -> torch.Tensor:
         return self._doors.flatten(1).any(1)
 
@@ -164,29 +170,31 @@ class GridWorldEnv(EnvBase):
         return "".join("".join(task_module.SYMBOL_OF[int(v)] for v in row) + "\n" for row in self._world.grid[i])
 
     # -- EnvBase -------------------------------------------------------------
-    def _fresh_start(self) -> tuple[World, torch.Tensor]:
+    def _fresh_start(self) -> tuple[World, torch.Tensor, torch.Tensor]:
         if not self.random_flip:
-            return self._task_world, self._task_doors
+            return self._task_world, self._task_doors, torch.zeros_like(self._flipped)
         flip = torch.rand(self.batch_size, generator=self.rng, device=self.device) < 0.5
         mirror = lambda x: torch.where(flip.view(-1, 1, 1), x.flip(-1), x)  # noqa: E731
         world = self._task_world
-        return World(mirror(world.grid), world.carried, mirror(world.regrow)), mirror(self._task_doors)
+        return World(mirror(world.grid), world.carried, mirror(world.regrow)), mirror(self._task_doors), flip
 
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
         given = None if tensordict is None else tensordict.get(INIT_STATE, None)
         if given is not None:
             start = World(given["grid"], given["carried"], given["regrow"])
             doors = given.get("doors", torch.zeros_like(given["grid"], dtype=torch.bool))
+            flip = torch.zeros_like(self._flipped)
         else:
-            start, doors = self._fresh_start()
+            start, doors, flip = self._fresh_start()
         mask = None if tensordict is None else tensordict.get("_reset", None)
         if mask is None:
-            self._initial, self._initial_doors = start, doors
+            self._initial, self._initial_doors, self._flipped = start, doors, flip
             self._t = torch.zeros_like(self._t)
         else:
             pick = lambda new, old: torch.where(mask.view(-1, *[1] * (new.dim() - 1)), new, old)  # noqa: E731
             self._initial = World(*(pick(n, o) for n, o in zip(start, self._initial)))
             self._initial_doors = pick(doors, self._initial_doors)
+            self._flipped = pick(flip, self._flipped)
             self._t = pick(torch.zeros_like(self._t), self._t)
         self._world = World(*(pick(n, o) for n, o in zip(self._initial, self._world))) \
             if mask is not None else self._initial
