@@ -144,7 +144,7 @@ def sides_table(results: list[dict]) -> str:
         return ""
     lines = ["", "| thinking | P(door) per trial, map as drawn (envs) | mirrored (envs) |", "|---|---|---|"]
     for r in rows:
-        cells = ["n/a" if p is None else f"{' / '.join(f'{v:.3f}' for v in p)} ({n})"
+        cells = [f"{'n/a' if p is None else ' / '.join(f'{v:.3f}' for v in p)} ({n})"
                  for p, n in (r["door_by_side"]["as_drawn"], r["door_by_side"]["mirrored"])]
         lines.append("| " + " | ".join([r["thinking"]] + cells) + " |")
     return "\n".join(lines) + "\n"
