@@ -65,7 +65,8 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
         "real_minus_first": [round(float(gain.mean()), 4), round(float(_standard_error(gain)), 4)],
         "outcomes": recorder.summary() if recorder is not None else None,
         "door_after_imagined": door_after_imagined(final["trial_door_open"]) if has_door else None,
-        "door_by_side": door_by_side(final["trial_door_open"], real.flipped()) if has_door and real.random_flip else None,
+        "door_by_side": (door_by_side(final["trial_door_open"], real.flipped())
+                         if has_door and real.random_flip else None),
     }
 
 
@@ -73,7 +74,8 @@ def door_by_side(door_open: torch.Tensor, flipped: torch.Tensor) -> dict:
     """P(door open) per trial among the envs that play the map as drawn and among the mirrored
     ones, with the envs counted: an agent that digs one side only shows here (session 14).
 
-    >>> door_by_side(torch.tensor([[True, True], [False, True], [False, False]]), torch.tensor([False, False, True]))
+    >>> opened = torch.tensor([[True, True], [False, True], [False, False]])  # [envs, trials]
+    >>> door_by_side(opened, flipped=torch.tensor([False, False, True]))
     {'as_drawn': [[0.5, 1.0], 2], 'mirrored': [[0.0, 0.0], 1]}
     """
     def share(mask):

@@ -231,7 +231,7 @@ STARTING_TASKS_ASCII = {
     """,
     # free_the_angels_open's agent held the doorway instead (session 14): it picked the door,
     # dropped it below and had one exit left (-10.04 scripted; freeing +1.24, but cursed -19.4,
-    # so over the twins freeing paid no more than holding). Here the doorway has three cells
+    # so over the twins freeing paid hardly more than holding). Here the doorway has three cells
     # outside it (the room is narrowed to keep them out of it): holding it scores -19.43 at best,
     # staying beside it -14.37, freeing -0.54. ``experiment=angels_wide``.
     "free_the_angels_wide": """
