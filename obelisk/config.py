@@ -42,7 +42,7 @@ AT_LEAST_ZERO = ("curriculum.pretrain_episodes", "curriculum.keep_starting", "cu
                  "thinking.n_thinking_trials",
                  "agent.loss.entropy_coeff", "agent.loss.critic_coeff",
                  "worldmodel.autoencoder.reward_weight", "agent.loss.reward_prediction_coeff",
-                 "agent.loss.imagined_reward_coeff")
+                 "agent.loss.imagined_reward_coeff", "agent.loss.mirror_coeff")
 ABOVE_ZERO = ("agent.optim.lr", "agent.loss.max_grad_norm", "worldmodel.autoencoder.lr",
               "worldmodel.predictor.lr", "worldmodel.predictor.grad_clip")
 RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": (0, 1),
@@ -119,6 +119,9 @@ def validate(cfg: DictConfig) -> None:
     if cfg.thinking.plan is not None and cfg.thinking.mode != "simulator":
         raise ValueError(f"thinking.plan={cfg.thinking.plan} needs thinking.mode=simulator, "
                          f"not {cfg.thinking.mode}")
+    if cfg.agent.loss.mirror_coeff and not cfg.curriculum.random_flip:
+        raise ValueError(f"agent.loss.mirror_coeff={cfg.agent.loss.mirror_coeff} acts on mirrored training "
+                         "envs; set curriculum.random_flip=true")
     _check_names(cfg)
     _check_device(cfg.device)
     if cfg.eval.task_file is not None:

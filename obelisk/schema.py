@@ -56,6 +56,7 @@ class LossConfig:
     per_task_advantage: bool = False
     reward_prediction_coeff: float = 0.0
     imagined_reward_coeff: float = 0.0
+    mirror_coeff: float = 0.0  # > 0: mirror distillation on the flipped envs (needs curriculum.random_flip)
     gradient: str = MISSING
 
 

@@ -25,6 +25,8 @@ loss:
                                 # too) from the LSTM and the action; not in the paper
   imagined_reward_coeff: 0.0    # > 0: the loss also counts the imagined trials' (perceived) reward, times this,
                                 # so that they learn the real trial's skills; the paper's is 0; not in the paper
+  mirror_coeff: 0.0  # > 0: on the envs that play their task's mirror image (curriculum.random_flip), a KL pull
+                     # towards the agent's own policy on the drawn side, mirrored (obelisk/agent/mirror.py); not in the paper
 optim:
   _target_: torch.optim.Adam
   _partial_: true

@@ -14,6 +14,7 @@ from hydra.utils import instantiate
 from torchrl.modules import PercentileValueNorm
 from torchrl.objectives import A2CLoss, ValueEstimators
 
+from obelisk.agent.mirror import mirror_distillation_loss
 from obelisk.env import GridWorldEnv
 from obelisk.evaluate import evaluate
 from obelisk.tasks import test_task
@@ -138,6 +139,9 @@ class AgentTrainer:
             self.agent.embed_episodes(rollout)  # one fused LSTM pass: the same gradient
         self._write_advantage(rollout)
         losses = self.loss(rollout)
+        if self.cfg.agent.loss.get("mirror_coeff", 0.0):
+            losses["loss_mirror"] = self.cfg.agent.loss.mirror_coeff * mirror_distillation_loss(
+                self.agent, rollout, self._env.base_env.real.flipped())
         if self.reward_head is not None:
             losses["loss_reward_prediction"] = (self.cfg.agent.loss.reward_prediction_coeff
                                                 * self._reward_prediction_loss(rollout))
@@ -221,6 +225,8 @@ class AgentTrainer:
                           device=self.device)
         metrics = {f"eval/trial{k + 1}_reward": v for k, v in enumerate(result["trial_reward"])}
         metrics.update({f"eval/trial{k + 1}_door_open": v for k, v in enumerate(result["door_open"])})
+        for side, (shares, _) in (result["door_by_side"] or {}).items():  # one-sided agents (session 14)
+            metrics.update({f"eval/trial{k + 1}_door_open_{side}": v for k, v in enumerate(shares or ())})
         for name, shares in (result["outcomes"] or {}).items():  # where the killer went
             metrics.update({f"eval/trial{k + 1}_{name}": v for k, v in enumerate(shares)})
         if th["n_thinking_trials"] and th["mode"] != "none":  # what the imagined trials are worth

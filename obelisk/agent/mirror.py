@@ -1,0 +1,75 @@
+"""Left-right mirror images of the agent's input and actions, and a mirror distillation loss.
+
+The rules are symmetric under a left-right flip of the world, but an agent trained on
+one-sided tasks is not: session 14 found every agent opening the test task's angel door on
+the map as drawn and almost never on its mirror image, even after 750 episodes of training
+on randomly flipped tasks (docs/results.md). ``mirror_distillation_loss`` teaches the
+mirrored side what the agent already does on the drawn side: on each env that plays its
+task's mirror image, the policy is pulled (KL) towards the mirror image of its own policy
+on the mirror image of the same episode, which is the drawn side, held fixed. Not in the
+paper (it is the "mirror symmetry loss" of Yu, Turk and Liu, 2018, as distillation).
+
+>>> import torch
+>>> from obelisk.env import GridWorldEnv
+>>> from obelisk.tasks import test_task
+>>> drawn = GridWorldEnv([test_task()]).reset()["observation"]
+>>> mirrored = GridWorldEnv([test_task().flip_lr()]).reset()["observation"]
+>>> torch.equal(mirror_observation(drawn), mirrored)
+True
+>>> MIRROR_ACTION.tolist()  # no-op, up, down, then left <-> right, for moves and for drops
+[0, 1, 2, 4, 3, 5, 6, 8, 7]
+"""
+
+import torch
+from tensordict import TensorDictBase
+from torchrl.modules import set_recurrent_mode
+
+from obelisk.env import cells as C
+
+MIRROR_ACTION = torch.tensor([0, 1, 2, 4, 3, 5, 6, 8, 7])  # an involution: its own inverse
+GRID_SIZE = C.N_PLANES * C.N_CELLS
+
+
+def mirror_action(values: torch.Tensor) -> torch.Tensor:
+    """``[..., 9]`` per-action values (one-hot, logits) of the mirror-image action."""
+    return values[..., MIRROR_ACTION.to(values.device)]
+
+
+def mirror_observation(obs: torch.Tensor) -> torch.Tensor:
+    """``[..., 837]`` agent input of the mirror-image world: each plane's columns reversed and
+    the previous action mirrored; the carried block, reward, time and flags unchanged."""
+    lead = obs.shape[:-1]
+    planes = obs[..., :GRID_SIZE].reshape(*lead, C.N_PLANES, C.SIZE, C.SIZE).flip(-1)
+    previous = mirror_action(obs[..., C.PREV_ACTION])
+    return torch.cat([planes.reshape(*lead, GRID_SIZE), obs[..., GRID_SIZE:C.PREV_ACTION.start],
+                      previous, obs[..., C.PREV_ACTION.stop:]], dim=-1)
+
+
+def episode_logits(agent, episodes: TensorDictBase) -> torch.Tensor:
+    """``[B, T, 9]`` policy logits over ``[B, T]`` episodes, the LSTM re-run in recurrent mode."""
+    td = episodes.select("observation", "is_init", "recurrent_state_h", "recurrent_state_c").clone()
+    if agent.view is not None:
+        agent.view(td)
+    with set_recurrent_mode(True):
+        agent.lstm(td)
+    return agent.actor[0](td)["logits"]
+
+
+def mirror_distillation_loss(agent, rollout: TensorDictBase, mirrored: torch.Tensor) -> torch.Tensor:
+    """Mean over steps and mirrored envs of KL(teacher || policy), with gradient for the policy.
+
+    ``rollout``: ``[B, T]`` with ``embed`` (with its graph) and the LSTM's inputs;
+    ``mirrored``: ``[B]`` bool, the envs that played their task's mirror image. The teacher is
+    the agent itself on the mirror image of those episodes (their drawn side), without gradient,
+    its action probabilities mirrored back. Zero (with a graph) when no env was mirrored.
+    """
+    embed = rollout["embed"][mirrored]
+    logits = agent.actor[0](rollout.select()[mirrored].set("embed", embed))["logits"]
+    if not bool(mirrored.any()):
+        return logits.sum() * 0.0
+    with torch.no_grad():
+        drawn = rollout.select("observation", "is_init", "recurrent_state_h", "recurrent_state_c")[mirrored]
+        drawn["observation"] = mirror_observation(drawn["observation"])
+        teacher = mirror_action(episode_logits(agent, drawn)).log_softmax(-1)
+    student = logits.log_softmax(-1)
+    return (teacher.exp() * (teacher - student)).sum(-1).mean()
