@@ -54,12 +54,14 @@ RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": 
 
 def _choices() -> dict:
     from obelisk.curriculum import BASELINES
+    from obelisk.agent.mirror import MirrorDistillation
     from obelisk.planned import PLANS
     from obelisk.train.logging import BACKENDS  # torchrl: imported only when a run starts
 
     return {"stage": STAGES, "thinking.mode": THINKING_MODES,
             "thinking.train_mode": TRAIN_THINKING_MODES, "agent.loss.advantage": ADVANTAGES,
             "agent.loss.gradient": GRADIENTS, "curriculum.baseline": BASELINES,
+            "agent.loss.mirror_teacher": MirrorDistillation.TEACHERS,
             "logger.backend": BACKENDS, "logger.mode": WANDB_MODES,
             "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES), "thinking.plan": (None, *PLANS)}
 

@@ -57,6 +57,7 @@ class LossConfig:
     reward_prediction_coeff: float = 0.0
     imagined_reward_coeff: float = 0.0
     mirror_coeff: float = 0.0  # > 0: mirror distillation on the flipped envs (needs curriculum.random_flip)
+    mirror_teacher: str = "current"  # current | frozen (obelisk.agent.mirror.MirrorDistillation)
     gradient: str = MISSING
 
 

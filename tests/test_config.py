@@ -99,6 +99,8 @@ BAD = [  # (overrides, what the one-line message must say)
     (["curriculum.warmup_episodes=-1"], "curriculum.warmup_episodes=-1 must be >= 0"),
     (["agent.loss.mirror_coeff=0.5"], "agent.loss.mirror_coeff=0.5 acts on mirrored training envs; "
                                       "set curriculum.random_flip=true"),
+    (["agent.loss.mirror_teacher=past"], "agent.loss.mirror_teacher='past' is unknown; choose one of "
+                                         "current, frozen"),
     (["agent.loss.mirror_coeff=-1"], "agent.loss.mirror_coeff=-1.0 must be >= 0"),
     (["curriculum.baseline=second_trial"], "curriculum.baseline='second_trial' is unknown; "
                                            "choose one of first_trial, blank"),

@@ -95,3 +95,18 @@ def test_training_with_the_mirror_loss_logs_it_and_the_door_by_side(smoke_cfg, t
     n_trials = len([k for k in metrics if k.endswith("_door_open")])
     for side in ("as_drawn", "mirrored"):
         assert 0 <= metrics[f"eval/trial{n_trials}_door_open_{side}"] <= 1
+
+
+def test_a_frozen_teacher_keeps_the_starting_weights_through_training_and_a_resume(smoke_cfg, tmp_path):
+    cfg = smoke_cfg("curriculum.random_flip=true", "agent.loss.mirror_coeff=1.0",
+                    "agent.loss.mirror_teacher=frozen")
+    trainer = AgentTrainer(cfg, str(tmp_path / "m.pt"))
+    start = {k: v.clone() for k, v in trainer.agent.state_dict().items()}
+    trainer.step()
+    trainer.save()
+    assert all(torch.equal(v, start[k]) for k, v in trainer.mirror.teacher.state_dict().items())
+    assert not all(torch.equal(v, start[k]) for k, v in trainer.agent.state_dict().items())
+    resumed = AgentTrainer(cfg, str(tmp_path / "m.pt"))
+    torch.nn.init.zeros_(resumed.mirror.teacher.actor[0].module.weight)
+    resumed.load()
+    assert all(torch.equal(v, start[k]) for k, v in resumed.mirror.teacher.state_dict().items())

@@ -27,6 +27,7 @@ loss:
                                 # so that they learn the real trial's skills; the paper's is 0; not in the paper
   mirror_coeff: 0.0  # > 0: on the envs that play their task's mirror image (curriculum.random_flip), a KL pull
                      # towards the agent's own policy on the drawn side, mirrored (obelisk/agent/mirror.py); not in the paper
+  mirror_teacher: current  # whose policy on the drawn side: current (the agent now) or frozen (as training started)
 optim:
   _target_: torch.optim.Adam
   _partial_: true

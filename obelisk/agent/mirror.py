@@ -20,6 +20,8 @@ True
 [0, 1, 2, 4, 3, 5, 6, 8, 7]
 """
 
+import copy
+
 import torch
 from tensordict import TensorDictBase
 from torchrl.modules import set_recurrent_mode
@@ -55,13 +57,15 @@ def episode_logits(agent, episodes: TensorDictBase) -> torch.Tensor:
     return agent.actor[0](td)["logits"]
 
 
-def mirror_distillation_loss(agent, rollout: TensorDictBase, mirrored: torch.Tensor) -> torch.Tensor:
+def mirror_distillation_loss(agent, rollout: TensorDictBase, mirrored: torch.Tensor,
+                             teacher=None) -> torch.Tensor:
     """Mean over steps and mirrored envs of KL(teacher || policy), with gradient for the policy.
 
     ``rollout``: ``[B, T]`` with ``embed`` (with its graph) and the LSTM's inputs;
-    ``mirrored``: ``[B]`` bool, the envs that played their task's mirror image. The teacher is
-    the agent itself on the mirror image of those episodes (their drawn side), without gradient,
-    its action probabilities mirrored back. Zero (with a graph) when no env was mirrored.
+    ``mirrored``: ``[B]`` bool, the envs that played their task's mirror image. The teacher
+    (``teacher``, or the agent itself when None) plays the mirror image of those episodes (their
+    drawn side), without gradient, its action probabilities mirrored back. Zero (with a graph)
+    when no env was mirrored.
     """
     embed = rollout["embed"][mirrored]
     logits = agent.actor[0](rollout.select()[mirrored].set("embed", embed))["logits"]
@@ -70,6 +74,30 @@ def mirror_distillation_loss(agent, rollout: TensorDictBase, mirrored: torch.Ten
     with torch.no_grad():
         drawn = rollout.select("observation", "is_init", "recurrent_state_h", "recurrent_state_c")[mirrored]
         drawn["observation"] = mirror_observation(drawn["observation"])
-        teacher = mirror_action(episode_logits(agent, drawn)).log_softmax(-1)
+        target = mirror_action(episode_logits(agent if teacher is None else teacher, drawn)).log_softmax(-1)
     student = logits.log_softmax(-1)
-    return (teacher.exp() * (teacher - student)).sum(-1).mean()
+    return (target.exp() * (target - student)).sum(-1).mean()
+
+
+class MirrorDistillation:
+    """``agent.loss.mirror_coeff`` times the mirror loss, against a teacher named by ``teacher``:
+    ``current`` (the agent as it is at each update) or ``frozen`` (a copy of the agent as training
+    started, its weights kept in the training checkpoint)."""
+
+    TEACHERS = ("current", "frozen")
+
+    def __init__(self, agent, coeff: float, teacher: str = "current"):
+        if teacher not in self.TEACHERS:
+            raise ValueError(f"agent.loss.mirror_teacher={teacher!r} is unknown; choose current or frozen")
+        self.agent, self.coeff = agent, coeff
+        self.teacher = copy.deepcopy(agent).requires_grad_(False) if teacher == "frozen" else None
+
+    def __call__(self, rollout: TensorDictBase, mirrored: torch.Tensor) -> torch.Tensor:
+        return self.coeff * mirror_distillation_loss(self.agent, rollout, mirrored, self.teacher)
+
+    def state_dict(self) -> dict | None:
+        return None if self.teacher is None else self.teacher.state_dict()
+
+    def load_state_dict(self, state: dict | None) -> None:
+        if self.teacher is not None:
+            self.teacher.load_state_dict(state)

@@ -14,7 +14,7 @@ from hydra.utils import instantiate
 from torchrl.modules import PercentileValueNorm
 from torchrl.objectives import A2CLoss, ValueEstimators
 
-from obelisk.agent.mirror import mirror_distillation_loss
+from obelisk.agent.mirror import MirrorDistillation
 from obelisk.env import GridWorldEnv
 from obelisk.evaluate import evaluate
 from obelisk.tasks import test_task
@@ -81,6 +81,9 @@ class AgentTrainer:
         self.optim = instantiate(cfg.agent.optim)([*self.agent.parameters(), *heads])
         if cfg.train.get("init_agent"):  # weights only: a fresh optimiser, pool and episode count
             self._init_weights(cfg.train.init_agent, probe)
+        loss_cfg = cfg.agent.loss  # the mirror loss's frozen teacher is the agent as training starts
+        self.mirror = (MirrorDistillation(self.agent, loss_cfg.mirror_coeff, loss_cfg.mirror_teacher)
+                       if loss_cfg.get("mirror_coeff", 0.0) else None)
         self.episode = 0
         self.last_eval: dict = {}
         self._env, self._env_tasks = None, None
@@ -139,9 +142,8 @@ class AgentTrainer:
             self.agent.embed_episodes(rollout)  # one fused LSTM pass: the same gradient
         self._write_advantage(rollout)
         losses = self.loss(rollout)
-        if self.cfg.agent.loss.get("mirror_coeff", 0.0):
-            losses["loss_mirror"] = self.cfg.agent.loss.mirror_coeff * mirror_distillation_loss(
-                self.agent, rollout, self._env.base_env.real.flipped())
+        if self.mirror is not None:
+            losses["loss_mirror"] = self.mirror(rollout, self._env.base_env.real.flipped())
         if self.reward_head is not None:
             losses["loss_reward_prediction"] = (self.cfg.agent.loss.reward_prediction_coeff
                                                 * self._reward_prediction_loss(rollout))
@@ -242,12 +244,14 @@ class AgentTrainer:
         return {"hidden_size": self.agent.hidden_size,
                 "egocentric_radius": self.agent.egocentric_radius,
                 "reward_prediction": self.reward_head is not None, "n_tasks": self.pool.n_tasks,
-                "replicas": self.pool.replicas}
+                "replicas": self.pool.replicas,
+                **({"mirror_teacher": "frozen"} if self.mirror and self.mirror.teacher is not None else {})}
 
     def save(self) -> None:
         payload = {"episode": self.episode, "agent": self.agent.state_dict(),
                    "optim": self.optim.state_dict(), "pool": self.pool.state_dict(),
                    "advantage_norm": self._advantage_norm_state(),
+                   "mirror_teacher": None if self.mirror is None else self.mirror.state_dict(),
                    "reward_head": None if self.reward_head is None else self.reward_head.state_dict()}
         save_checkpoint(self.checkpoint_path, payload, kind="agent_training", signature=self.signature())
         self._write_pool_history()
@@ -267,6 +271,8 @@ class AgentTrainer:
         if self.reward_head is not None:  # the signature guarantees that the file has one
             self.reward_head.load_state_dict(state["reward_head"])
         self.pool.load_state_dict(state["pool"])
+        if self.mirror is not None:  # the signature guarantees a frozen teacher's weights
+            self.mirror.load_state_dict(state.get("mirror_teacher"))
         if state.get("advantage_norm") is not None and self.loss.advantage_norm is not None:
             self.loss.advantage_norm.load_state_dict(state["advantage_norm"])
         self.episode = state["episode"]
