@@ -53,8 +53,8 @@ RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": 
 
 
 def _choices() -> dict:
-    from obelisk.curriculum import BASELINES
     from obelisk.agent.mirror import MirrorDistillation
+    from obelisk.curriculum import BASELINES
     from obelisk.planned import PLANS
     from obelisk.train.logging import BACKENDS  # torchrl: imported only when a run starts
 

@@ -13,9 +13,11 @@ and isolates the skills from thinking.
     python scripts/skill_probe.py --agent RUN/agent_training.pt --blank thinking=simulator  # blank thinking
     python scripts/skill_probe.py --task kill_cows --episodes 300 thinking=none  # one task only
     python scripts/skill_probe.py --agent A.pt thinking.rewards.fruit=-1.0  # fruit flipped in imagination only
+    python scripts/skill_probe.py --agent A.pt --mirror thinking=simulator  # each task's mirror image
 """
 
 import argparse
+import dataclasses
 import json
 import os
 import time
@@ -43,6 +45,8 @@ def main() -> None:
     parser.add_argument("--out", default="/tmp/skill_probe", help="run directory (checkpoint, agent)")
     parser.add_argument("--blank", action="store_true",
                         help="score with blank imagined observations (what thinking is worth: compare)")
+    parser.add_argument("--mirror", action="store_true",
+                        help="score each task's mirror image (left-right) instead: one-sided skills show")
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
@@ -69,6 +73,8 @@ def main() -> None:
                       f"entropy {metrics['train/entropy']:.3f}, {time.time() - start:.0f} s", flush=True)
         trainer.save()
     train_s = time.time() - start
+    if args.mirror:  # trained as configured, scored on the mirror images
+        tasks = [dataclasses.replace(task.flip_lr(), name=f"{task.name} (mirrored)") for task in tasks]
     # thinking.rewards overrides (e.g. thinking.rewards.fruit=-1.0) act inside the imagination, as in evaluate
     thinking = dict(cfg.thinking, mode=cfg.thinking.train_mode, blank=args.blank)
     trials = {task.name: [round(r, 3) for r in evaluate(trainer.agent, trainer.env_cfg, thinking, args.envs,
@@ -83,7 +89,8 @@ def main() -> None:
     print(f"| mean | {mean:.3f} |")
     print(json.dumps({"episodes": 0 if args.agent else args.episodes, "train_s": round(train_s, 1),
                       "s_per_episode": round(train_s / max(args.episodes, 1), 3) if not args.agent else None,
-                      "mean": round(mean, 3), "rewards": rewards, "trials": trials, "blank": args.blank, "task": args.task, "overrides": args.overrides}))
+                      "mean": round(mean, 3), "rewards": rewards, "trials": trials, "blank": args.blank, "mirror": args.mirror, "task": args.task,
+                      "overrides": args.overrides}))
 
 
 def _trials(cfg) -> int:

@@ -255,6 +255,11 @@ def test_the_skill_probe_trains_then_scores_the_ten_starting_tasks(tmp_path):
                           "preset=smoke", "thinking=none"],
                          cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
     assert list(json.loads(one.strip().splitlines()[-1])["rewards"]) == ["kill_cows"]
+    mirrored = subprocess.run([sys.executable, "scripts/skill_probe.py", "--episodes", "1", "--envs", "20",
+                               "--threads", "1", "--out", str(tmp_path / "mirror"), "--task", "kill_cows",
+                               "--mirror", "preset=smoke", "thinking=none"],
+                              cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
+    assert list(json.loads(mirrored.strip().splitlines()[-1])["rewards"]) == ["kill_cows (mirrored)"]
     blank = subprocess.run([sys.executable, "scripts/skill_probe.py", "--agent", str(tmp_path / "agent_training.pt"),
                             "--blank", "--envs", "20", "--threads", "1", "--out", str(tmp_path / "blank"),
                             "preset=smoke", "thinking=simulator"],

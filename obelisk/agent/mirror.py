@@ -4,10 +4,11 @@ The rules are symmetric under a left-right flip of the world, but an agent train
 one-sided tasks is not: session 14 found every agent opening the test task's angel door on
 the map as drawn and almost never on its mirror image, even after 750 episodes of training
 on randomly flipped tasks (docs/results.md). ``mirror_distillation_loss`` teaches the
-mirrored side what the agent already does on the drawn side: on each env that plays its
-task's mirror image, the policy is pulled (KL) towards the mirror image of its own policy
-on the mirror image of the same episode, which is the drawn side, held fixed. Not in the
-paper (it is the "mirror symmetry loss" of Yu, Turk and Liu, 2018, as distillation).
+mirrored side what the agent does on the drawn side: on each env that plays its task's
+mirror image, the policy is pulled (KL) towards the mirror image of a teacher's policy (the
+agent itself, or a frozen copy) on the mirror image of the same episode, which is the drawn
+side; the teacher gets no gradient. Not in the paper (it is the "mirror symmetry loss" of
+Yu, Turk and Liu, 2018, as distillation). Session 15 measured it (docs/results.md).
 
 >>> import torch
 >>> from obelisk.env import GridWorldEnv
@@ -24,7 +25,6 @@ import copy
 
 import torch
 from tensordict import TensorDictBase
-from torchrl.modules import set_recurrent_mode
 
 from obelisk.env import cells as C
 
@@ -50,11 +50,7 @@ def mirror_observation(obs: torch.Tensor) -> torch.Tensor:
 def episode_logits(agent, episodes: TensorDictBase) -> torch.Tensor:
     """``[B, T, 9]`` policy logits over ``[B, T]`` episodes, the LSTM re-run in recurrent mode."""
     td = episodes.select("observation", "is_init", "recurrent_state_h", "recurrent_state_c").clone()
-    if agent.view is not None:
-        agent.view(td)
-    with set_recurrent_mode(True):
-        agent.lstm(td)
-    return agent.actor[0](td)["logits"]
+    return agent.actor[0](agent.embed_episodes(td))["logits"]
 
 
 def mirror_distillation_loss(agent, rollout: TensorDictBase, mirrored: torch.Tensor,
