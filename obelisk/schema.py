@@ -58,6 +58,7 @@ class LossConfig:
     imagined_reward_coeff: float = 0.0
     mirror_coeff: float = 0.0  # > 0: mirror distillation on the flipped envs (needs curriculum.random_flip)
     mirror_teacher: str = "current"  # current | frozen (obelisk.agent.mirror.MirrorDistillation)
+    mirror_both_sides: bool = False  # the mirror loss over every env, not only the mirrored ones
     gradient: str = MISSING
 
 

@@ -110,3 +110,15 @@ def test_a_frozen_teacher_keeps_the_starting_weights_through_training_and_a_resu
     torch.nn.init.zeros_(resumed.mirror.teacher.actor[0].module.weight)
     resumed.load()
     assert all(torch.equal(v, start[k]) for k, v in resumed.mirror.teacher.state_dict().items())
+
+
+def test_both_sides_with_the_agent_as_teacher_adds_nothing_on_the_drawn_envs(smoke_cfg, tmp_path):
+    """On a drawn env the teacher sees what the policy sees: with the agent as teacher, KL 0 there,
+    so the mean over all envs is the mirrored envs' mean times their share."""
+    trainer, rollout, flipped = _mirrored_rollout(smoke_cfg, tmp_path)
+    mirrored_only = mirror_distillation_loss(trainer.agent, rollout, flipped)
+    both = mirror_distillation_loss(trainer.agent, rollout, flipped, both_sides=True)
+    share = flipped.float().mean()
+    assert float(both) == pytest.approx(float(mirrored_only * share), rel=1e-4)
+    everyone_drawn = mirror_distillation_loss(trainer.agent, rollout, torch.zeros_like(flipped), both_sides=True)
+    assert float(everyone_drawn) == pytest.approx(0.0, abs=1e-6)

@@ -54,23 +54,27 @@ def episode_logits(agent, episodes: TensorDictBase) -> torch.Tensor:
 
 
 def mirror_distillation_loss(agent, rollout: TensorDictBase, mirrored: torch.Tensor,
-                             teacher=None) -> torch.Tensor:
-    """Mean over steps and mirrored envs of KL(teacher || policy), with gradient for the policy.
+                             teacher=None, both_sides: bool = False) -> torch.Tensor:
+    """Mean over steps and envs of KL(teacher || policy), with gradient for the policy.
 
     ``rollout``: ``[B, T]`` with ``embed`` (with its graph) and the LSTM's inputs;
     ``mirrored``: ``[B]`` bool, the envs that played their task's mirror image. The teacher
-    (``teacher``, or the agent itself when None) plays the mirror image of those episodes (their
-    drawn side), without gradient, its action probabilities mirrored back. Zero (with a graph)
-    when no env was mirrored.
+    (``teacher``, or the agent itself when None) plays each episode's drawn side (the mirror
+    image of a mirrored one, its action probabilities mirrored back), without gradient.
+    The mean is over the mirrored envs, or with ``both_sides`` over all (with a frozen teacher,
+    the drawn ones are then held to it too). Zero (with a graph) when it is over no env.
     """
-    embed = rollout["embed"][mirrored]
-    logits = agent.actor[0](rollout.select()[mirrored].set("embed", embed))["logits"]
-    if not bool(mirrored.any()):
+    envs = torch.ones_like(mirrored) if both_sides else mirrored
+    embed = rollout["embed"][envs]
+    logits = agent.actor[0](rollout.select()[envs].set("embed", embed))["logits"]
+    if not bool(envs.any()):
         return logits.sum() * 0.0
+    flip = mirrored[envs].view(-1, 1, 1)
     with torch.no_grad():
-        drawn = rollout.select("observation", "is_init", "recurrent_state_h", "recurrent_state_c")[mirrored]
-        drawn["observation"] = mirror_observation(drawn["observation"])
-        target = mirror_action(episode_logits(agent if teacher is None else teacher, drawn)).log_softmax(-1)
+        drawn = rollout.select("observation", "is_init", "recurrent_state_h", "recurrent_state_c")[envs]
+        drawn["observation"] = torch.where(flip, mirror_observation(drawn["observation"]), drawn["observation"])
+        target = episode_logits(agent if teacher is None else teacher, drawn)
+        target = torch.where(flip, mirror_action(target), target).log_softmax(-1)
     student = logits.log_softmax(-1)
     return (target.exp() * (target - student)).sum(-1).mean()
 
@@ -78,18 +82,20 @@ def mirror_distillation_loss(agent, rollout: TensorDictBase, mirrored: torch.Ten
 class MirrorDistillation:
     """``agent.loss.mirror_coeff`` times the mirror loss, against a teacher named by ``teacher``:
     ``current`` (the agent as it is at each update) or ``frozen`` (a copy of the agent as training
-    started, its weights kept in the training checkpoint)."""
+    started, its weights kept in the training checkpoint); ``both_sides``
+    (``agent.loss.mirror_both_sides``): over every env, not only the mirrored ones."""
 
     TEACHERS = ("current", "frozen")
 
-    def __init__(self, agent, coeff: float, teacher: str = "current"):
+    def __init__(self, agent, coeff: float, teacher: str = "current", both_sides: bool = False):
         if teacher not in self.TEACHERS:
             raise ValueError(f"agent.loss.mirror_teacher={teacher!r} is unknown; choose current or frozen")
-        self.agent, self.coeff = agent, coeff
+        self.agent, self.coeff, self.both_sides = agent, coeff, both_sides
         self.teacher = copy.deepcopy(agent).requires_grad_(False) if teacher == "frozen" else None
 
     def __call__(self, rollout: TensorDictBase, mirrored: torch.Tensor) -> torch.Tensor:
-        return self.coeff * mirror_distillation_loss(self.agent, rollout, mirrored, self.teacher)
+        return self.coeff * mirror_distillation_loss(self.agent, rollout, mirrored, self.teacher,
+                                                     self.both_sides)
 
     def state_dict(self) -> dict | None:
         return None if self.teacher is None else self.teacher.state_dict()

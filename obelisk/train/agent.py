@@ -82,7 +82,8 @@ class AgentTrainer:
         if cfg.train.get("init_agent"):  # weights only: a fresh optimiser, pool and episode count
             self._init_weights(cfg.train.init_agent, probe)
         loss_cfg = cfg.agent.loss  # the mirror loss's frozen teacher is the agent as training starts
-        self.mirror = (MirrorDistillation(self.agent, loss_cfg.mirror_coeff, loss_cfg.mirror_teacher)
+        self.mirror = (MirrorDistillation(self.agent, loss_cfg.mirror_coeff, loss_cfg.mirror_teacher,
+                                          loss_cfg.mirror_both_sides)
                        if loss_cfg.get("mirror_coeff", 0.0) else None)
         self.episode = 0
         self.last_eval: dict = {}
