@@ -120,5 +120,6 @@ def test_both_sides_with_the_agent_as_teacher_adds_nothing_on_the_drawn_envs(smo
     both = mirror_distillation_loss(trainer.agent, rollout, flipped, both_sides=True)
     share = flipped.float().mean()
     assert float(both) == pytest.approx(float(mirrored_only * share), rel=1e-4)
-    everyone_drawn = mirror_distillation_loss(trainer.agent, rollout, torch.zeros_like(flipped), both_sides=True)
+    none_flipped = torch.zeros_like(flipped)
+    everyone_drawn = mirror_distillation_loss(trainer.agent, rollout, none_flipped, both_sides=True)
     assert float(everyone_drawn) == pytest.approx(0.0, abs=1e-6)

@@ -72,7 +72,8 @@ def mirror_distillation_loss(agent, rollout: TensorDictBase, mirrored: torch.Ten
     flip = mirrored[envs].view(-1, 1, 1)
     with torch.no_grad():
         drawn = rollout.select("observation", "is_init", "recurrent_state_h", "recurrent_state_c")[envs]
-        drawn["observation"] = torch.where(flip, mirror_observation(drawn["observation"]), drawn["observation"])
+        seen = drawn["observation"]
+        drawn["observation"] = torch.where(flip, mirror_observation(seen), seen)
         target = episode_logits(agent if teacher is None else teacher, drawn)
         target = torch.where(flip, mirror_action(target), target).log_softmax(-1)
     student = logits.log_softmax(-1)
