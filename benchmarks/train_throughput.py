@@ -5,7 +5,9 @@ of 120 steps with the policy, then the A2C loss, backward and an Adam step), wit
 configured ``agent.loss.gradient``; both ways of getting the LSTM's graph are timed.
 ``network_fwd_bwd_s``: the bare LSTM actor-critic, forward and backward over the
 same batch and 120 steps of random input, in the same process. ``overhead`` is
-their ratio. The breakdown says where the rest goes. ``policy_alone_s``: the policy's
+their ratio. The breakdown says where the rest goes, and what the LSTM kernel of the pass
+over whole episodes changes (PyTorch's own, the agent's choice, against oneDNN's, PyTorch's
+CPU default), each pair alternating in the same process. ``policy_alone_s``: the policy's
 120 sequential steps on a recorded episode, without the env: an on-policy rollout
 must pay it, so with ``recompute`` the overhead cannot fall below
 ``(network + policy alone) / network`` (``overhead_floor_recompute``) however fast the env.
@@ -74,6 +76,21 @@ def bare_network(trainer, batch: int, steps: int):
     return run
 
 
+def kernels(trainer, run, iterations: int) -> dict:
+    """Median seconds of ``run`` with each LSTM kernel of the pass over whole episodes, alternating:
+    PyTorch's own (the agent's choice, ``LSTMActorCritic.native_sequence_kernel``) and oneDNN's (PyTorch's CPU default)."""
+    times = {True: [], False: []}
+    for i in range(iterations + 1):
+        for native in times:
+            trainer.agent.native_sequence_kernel = native
+            start = time.perf_counter()
+            run()
+            if i > 0:
+                times[native].append(time.perf_counter() - start)
+    trainer.agent.native_sequence_kernel = True
+    return {"native": statistics.median(times[True]), "onednn": statistics.median(times[False])}
+
+
 def policy_alone(trainer, env, steps: int):
     """The policy's 120 sequential steps on a recorded episode's inputs, without the env."""
     recorded = play_episode(env, trainer.agent.policy, steps,
@@ -101,7 +118,9 @@ def main():
     steps = cfg.thinking.trial_steps * (cfg.thinking.n_thinking_trials + 1)
     iterations, configured = interleaved(trainer, args.iterations), cfg.agent.loss.gradient
     iteration = iterations[configured]  # the configured default
-    network = timed(bare_network(trainer, batch, steps), args.iterations)
+    iteration_kernels = kernels(trainer, trainer.train_episode, args.iterations)
+    network_kernels = kernels(trainer, bare_network(trainer, batch, steps), args.iterations)
+    network = network_kernels["native"]
     env = trainer._env
     rollout = timed(lambda: play_episode(env, trainer.agent.policy, steps, grad=True), args.iterations)
     no_graph = timed(lambda: play_episode(env, trainer.agent.policy, steps), args.iterations)
@@ -115,7 +134,10 @@ def main():
             ("  fused LSTM re-run + loss + backward + step", iterations["recompute"] - no_graph),
             ("rollout with random actions (env only)", random_policy),
             ("policy alone, 120 sequential steps (no env)", policy),
+            (f"iteration, {configured}, oneDNN's LSTM kernel", iteration_kernels["onednn"]),
+            (f"  the same again, PyTorch's own (the default)", iteration_kernels["native"]),
             ("bare network forward + backward", network),
+            ("  the same with oneDNN's LSTM kernel", network_kernels["onednn"]),
             ("floor: network + policy alone (recompute)", network + policy)]
     print(f"batch {batch}, hidden {trainer.agent.hidden_size}, {steps} steps, "
           f"{args.threads} threads")
@@ -129,6 +151,9 @@ def main():
                       "rollout_s": round(rollout, 4), "no_graph_rollout_s": round(no_graph, 4),
                       "env_only_rollout_s": round(random_policy, 4),
                       "policy_alone_s": round(policy, 4),
+                      "network_onednn_s": round(network_kernels["onednn"], 4),
+                      "iteration_onednn_s": round(iteration_kernels["onednn"], 4),
+                      "iteration_native_s": round(iteration_kernels["native"], 4),
                       "overhead_floor_recompute": round((network + policy) / network, 3),
                       "overhead": round(iteration / network, 3)}))
 

@@ -155,14 +155,15 @@ class ThinkingEnv(EnvBase):
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         trial, thinking = self.trial(), self.thinking()
-        stepped = (self.imagination if thinking else self.real).step(tensordict.select("action"))
-        nxt = stepped["next"]
+        # The inner envs' own ``_step``, as TransformedEnv calls its base env's: their outputs are
+        # complete (their specs are checked in the tests), and ``EnvBase.step`` costs ~0.5 ms more a step.
+        nxt = (self.imagination if thinking else self.real)._step(tensordict.select("action"))
         # A planned imagination (obelisk.planned) takes its own action: the agent is shown that one.
         action = nxt.get("action_taken", tensordict["action"])
         perceived = nxt["reward"]
         truth = self.shadow if (thinking and self.shadow is not None) else (
             self.imagination if thinking else self.real)
-        true_reward = (self.shadow.step(TensorDict(action=action, batch_size=self.batch_size))["next", "reward"]
+        true_reward = (self.shadow._step(TensorDict(action=action, batch_size=self.batch_size))["reward"]
                        if truth is self.shadow else perceived)
         self._returns[:, trial] += true_reward.view(-1)
         self._door_open[:, trial] = self._door_state(truth)

@@ -89,3 +89,22 @@ def test_forget_bias_sets_only_the_forget_gates_initial_bias():
         kept[forget] = False
         assert torch.equal(getattr(biased, name)[kept], getattr(default, name)[kept])
     assert torch.equal(biased.weight_ih_l0, default.weight_ih_l0)
+
+
+def test_both_lstm_kernels_give_the_same_episode_pass_and_leave_the_default_alone():
+    env = GridWorldEnv([test_task()], replicas=3, seed=0)
+    torch.manual_seed(0)
+    agent = LSTMActorCritic(env.observation_spec, env.action_spec, hidden_size=16)
+    with torch.no_grad():
+        rollout = agent.wrap_env(env).rollout(12, agent.policy)
+    embeds, grads = {}, {}
+    for native in (True, False):
+        agent.native_sequence_kernel = native
+        agent.zero_grad()
+        embed = agent.embed_episodes(rollout.clone())["embed"]
+        embed.square().sum().backward()
+        embeds[native], grads[native] = embed.detach(), agent.lstm.lstm.weight_ih_l0.grad.clone()
+        assert torch.backends.mkldnn.is_available() is False or torch._C._get_mkldnn_enabled()
+    torch.testing.assert_close(embeds[True], embeds[False])
+    torch.testing.assert_close(grads[True], grads[False])
+    assert grads[True].abs().sum() > 0

@@ -17,10 +17,13 @@ pass (``embed_episodes`` re-runs it in recurrent mode, for a rollout without one
 (torch.Size([3, 5, 16]), torch.Size([3, 5, 9]))
 """
 
+import contextlib
+
 import torch
 from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModule, TensorDictSequential
 from torch import nn
+from torch.backends import mkldnn
 from torchrl.envs import Compose, EnvBase, InitTracker, TransformedEnv
 from torchrl.modules import LSTMModule, OneHotCategorical, ProbabilisticActor, ValueOperator
 from torchrl.modules import set_recurrent_mode
@@ -55,6 +58,9 @@ class LSTMActorCritic(nn.Module):
             self.view = TensorDictModule(view, in_keys=[obs_key], out_keys=["lstm_input"])
             obs_key, obs_size = "lstm_input", view.out_size
         self.lstm_input_size = obs_size
+        # On CPU, PyTorch's own LSTM kernel runs the pass over whole episodes (forward and backward)
+        # about 20% faster than oneDNN's, its default (``benchmarks/train_throughput.py`` times both).
+        self.native_sequence_kernel = True
         self.lstm = LSTMModule(input_size=obs_size, hidden_size=hidden_size,
                                in_key=obs_key, out_key="embed")
         if forget_bias is not None:
@@ -75,7 +81,9 @@ class LSTMActorCritic(nn.Module):
         """Re-run the LSTM over ``[B, T]`` episodes with gradients, then ``next_embed``."""
         if self.view is not None:
             self.view(rollout)
-        with set_recurrent_mode(True):
+        kernel = (mkldnn.flags(enabled=False, deterministic=None, allow_tf32=None, fp32_precision=None)
+                  if self.native_sequence_kernel else contextlib.nullcontext())
+        with set_recurrent_mode(True), kernel:
             self.lstm(rollout)
         return self.next_embed(rollout)
 
