@@ -69,10 +69,11 @@ def _choices() -> dict:
 def _check_names(cfg: DictConfig) -> None:
     from obelisk.env.cells import NAMES
 
-    for name in cfg.curriculum.withheld:
-        if name not in NAMES.values():
-            raise ValueError(f"curriculum.withheld holds {name!r}, not an element; "
-                             f"choose from {', '.join(sorted(NAMES.values()))}")
+    for key in ("curriculum.withheld", "thinking.hide"):
+        for name in OmegaConf.select(cfg, key) or ():
+            if name not in NAMES.values():
+                raise ValueError(f"{key} holds {name!r}, not an element; "
+                                 f"choose from {', '.join(sorted(NAMES.values()))}")
     if cfg.curriculum.get("starting_tasks") is not None:
         from obelisk.tasks.library import starting_tasks
 

@@ -48,7 +48,8 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
     env = make_thinking_env(real, thinking_cfg["mode"], seed, thinking_cfg["n_thinking_trials"],
                             thinking_cfg["trial_steps"], thinking_cfg.get("rewards") or None,
                             thinking_cfg.get("blank", False), worldmodel,
-                            decoy_shift=replicas if decoy else 0, plan=thinking_cfg.get("plan"))
+                            decoy_shift=replicas if decoy else 0, plan=thinking_cfg.get("plan"),
+                            hide=thinking_cfg.get("hide") or ())
     has_door = bool(real.has_angel_door().all())
     recorder = env.recorder = OutcomeRecorder() if has_door else None
     final = run_episode(agent, env, seed)
@@ -56,7 +57,8 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
     gain = returns[:, -1] - returns[:, 0]
     return {
         "thinking": thinking_cfg["mode"] + ("+blank" if thinking_cfg.get("blank") else "")
-        + ("+decoy" if decoy else "") + (f"+plan:{thinking_cfg['plan']}" if thinking_cfg.get("plan") else ""),
+        + ("+decoy" if decoy else "") + (f"+plan:{thinking_cfg['plan']}" if thinking_cfg.get("plan") else "")
+        + (f"+hide:{','.join(thinking_cfg['hide'])}" if thinking_cfg.get("hide") else ""),
         "n_envs": real.batch_size[0],
         "trial_reward": [round(v, 4) for v in final["trial_return"].mean(0).tolist()],
         "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()]
@@ -214,7 +216,7 @@ def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu") -> dic
     for mode in modes:
         thinking = dict(OmegaConf.to_container(cfg.thinking, resolve=True), mode=mode)
         if mode != cfg.thinking.mode:  # the other imaginations are compared plain
-            thinking.update(rewards={}, blank=False, plan=None)
+            thinking.update(rewards={}, blank=False, plan=None, hide=[])
         if mode == "blank":  # simulator thinking that shows nothing
             thinking.update(mode="simulator", blank=True)
         if mode == "decoy":  # simulator thinking about another task of the pool

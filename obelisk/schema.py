@@ -103,6 +103,7 @@ class ThinkingConfig:
     trial_steps: int = MISSING
     rewards: Dict[str, Optional[float]] = field(default_factory=dict)  # None: as in env
     blank: bool = False
+    hide: List[str] = field(default_factory=list)  # cells whose planes are zeroed while thinking
     plan: Optional[str] = None  # imagined trials follow this scripted plan (obelisk.planned.PLANS)
 
 

@@ -33,6 +33,8 @@ episodes), so which env is stepped is decided once for the whole batch.
 (torch.Size([2, 120]), torch.Size([2, 120, 4]))
 """
 
+from collections.abc import Sequence
+
 import torch
 from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Binary, Categorical, Composite, Unbounded
@@ -69,6 +71,8 @@ class ThinkingEnv(EnvBase):
         blank_imagination: show all-zero observations while thinking (a baseline).
         decoy_shift: imagine env ``(i + decoy_shift) % B``'s task instead of env ``i``'s (a
             baseline: realistic imagined trials that say nothing about the real one). 0: off.
+        hidden_codes: cell codes whose planes of the observation are zeroed while thinking
+            (what in the imagined trials moves the real one?); ``blank_imagination`` zeroes all.
     """
 
     batch_locked = True
@@ -76,13 +80,14 @@ class ThinkingEnv(EnvBase):
     def __init__(self, real: GridWorldEnv, imagination: EnvBase | None = None,
                  n_thinking_trials: int = 3, trial_steps: int = 30,
                  shadow: GridWorldEnv | None | bool = True, blank_imagination: bool = False,
-                 decoy_shift: int = 0):
+                 decoy_shift: int = 0, hidden_codes: Sequence[int] = ()):
         super().__init__(device=real.device, batch_size=real.batch_size)
         self.real, self.imagination = real, imagination
         self.n_thinking = n_thinking_trials if imagination is not None else 0
         self.n_trials = self.n_thinking + 1
         self.trial_steps, self.total_steps = trial_steps, self.n_trials * trial_steps
         self.blank_imagination, self.decoy_shift = blank_imagination, int(decoy_shift)
+        self.hidden_planes = [slice((code - 1) * C.N_CELLS, code * C.N_CELLS) for code in hidden_codes]
         if self.n_thinking and imagination.batch_size != real.batch_size:
             raise ValueError(f"imagination batch {tuple(imagination.batch_size)} != real batch "
                              f"{tuple(real.batch_size)}")
@@ -184,6 +189,8 @@ class ThinkingEnv(EnvBase):
         obs = source["observation"].clone()
         if self.thinking() and self.blank_imagination:
             obs[:, :C.BINARY_SIZE] = 0.0
+        for plane in self.hidden_planes if self.thinking() else ():
+            obs[:, plane] = 0.0
         obs[:, C.PREV_REWARD] = perceived.view(-1)
         obs[:, C.PREV_ACTION] = 0.0 if action is None else action.float()
         obs[:, C.TIME_FRACTION] = self._t / self.total_steps
@@ -205,13 +212,18 @@ IMAGINATIONS = ("simulator", "worldmodel", "encoded", "none")
 def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trials: int = 3,
                       trial_steps: int = 30, rewards: dict | None = None,
                       blank: bool = False, worldmodel=None, decoy_shift: int = 0,
-                      plan: str | None = None) -> ThinkingEnv:
+                      plan: str | None = None, hide: Sequence[str] = ()) -> ThinkingEnv:
     """A ThinkingEnv over ``real`` whose imagination is named by ``mode`` (see ``IMAGINATIONS``).
 
     ``rewards`` overrides rewards inside a simulator imagination only (the causal
     experiment); ``worldmodel`` is what ``obelisk.worldmodel.load_worldmodel`` returns;
-    ``plan`` makes the imagined trials follow a scripted plan (``obelisk.planned.PLANS``).
+    ``plan`` makes the imagined trials follow a scripted plan (``obelisk.planned.PLANS``);
+    ``hide`` names cells (``obelisk.env.cells.NAMES``) shown as empty while thinking.
     """
+    unknown = [name for name in hide if name not in C.CODE_OF]
+    if unknown:
+        raise ValueError(f"thinking.hide holds {', '.join(map(repr, unknown))}, not a cell; "
+                         f"choose from {', '.join(sorted(C.CODE_OF))}")
     rewards = {k: v for k, v in (rewards or {}).items() if v is not None}  # None: as in env
     if mode not in IMAGINATIONS:
         raise ValueError(f"thinking mode {mode!r} is unknown; choose one of {', '.join(IMAGINATIONS)}")
@@ -233,4 +245,4 @@ def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trial
         from obelisk.worldmodel import EncodedEnv
         imagination = EncodedEnv(simulator_like(real, seed=seed + 1), worldmodel)
     return ThinkingEnv(real, imagination, n_thinking_trials, trial_steps, blank_imagination=blank,
-                       decoy_shift=decoy_shift)
+                       decoy_shift=decoy_shift, hidden_codes=[C.CODE_OF[name] for name in hide])

@@ -60,6 +60,7 @@ def test_the_shipped_configs_validate(overrides):
 
 
 BAD = [  # (overrides, what the one-line message must say)
+    (["thinking.hide=[ghost]"], "thinking.hide holds 'ghost', not an element; choose from agent, angel, "),
     (["thinking=dream"], "Could not find 'thinking/dream'; Available options in 'thinking': "
                          "blank, encoded, none, simulator, worldmodel"),
     (["logger=kafka"], "Could not find 'logger/kafka'"),

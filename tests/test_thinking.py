@@ -110,6 +110,28 @@ def test_blank_imagination_hides_the_world_while_thinking_only():
     assert (binary[:, :90] == 0).all() and (binary[:, 90:].sum(-1) > 0).all()
 
 
+def test_hidden_cells_are_shown_empty_while_thinking_only_and_nothing_else_changes():
+    def play(**kwargs):
+        torch.manual_seed(0)  # the random policy's actions
+        env = make_thinking_env(GridWorldEnv([test_task()], replicas=2, seed=0), "simulator", seed=0, **kwargs)
+        return _rollout(env)
+    plain, hidden = play(), play(hide=["zombie", "angel"])
+    planes = plain["observation"][..., :C.N_PLANES * C.N_CELLS].unflatten(-1, (C.N_PLANES, C.N_CELLS))
+    shown = hidden["observation"][..., :C.N_PLANES * C.N_CELLS].unflatten(-1, (C.N_PLANES, C.N_CELLS))
+    hidden_rows = [C.ZOMBIE - 1, C.ANGEL - 1]
+    assert planes[:, :90, hidden_rows].sum() > 0 and (shown[:, :90, hidden_rows] == 0).all()
+    kept = [row for row in range(C.N_PLANES) if row not in hidden_rows]
+    # The same actions and mob moves (a random policy, one seed): only what the agent is shown differs.
+    torch.testing.assert_close(shown[:, :90, kept], planes[:, :90, kept])
+    torch.testing.assert_close(hidden["observation"][:, 90:], plain["observation"][:, 90:])
+    torch.testing.assert_close(hidden["next", "trial_return"], plain["next", "trial_return"])
+
+
+def test_an_unknown_hidden_cell_is_refused_in_one_line():
+    with pytest.raises(ValueError, match="thinking.hide holds 'ghost', not a cell; choose from agent, "):
+        make_thinking_env(GridWorldEnv([test_task()]), "simulator", seed=0, hide=["ghost"])
+
+
 ANGEL_ROOM = """
 AAA#.....
 A..#.....

@@ -1,5 +1,7 @@
 """The world model: nets, the two imagined envs, data, training and checkpoints (tiny sizes)."""
 
+import math
+
 import pytest
 import torch
 from tensordict import TensorDict
@@ -95,6 +97,27 @@ def test_worldmodel_env_is_deterministic_under_seed():
 
     assert torch.equal(play(3), play(3))
     assert not torch.equal(play(3), play(4))
+
+
+def test_sampled_bits_follow_ds_probabilities_under_the_envs_seed():
+    sim = GridWorldEnv([test_task()], replicas=200)
+    model = tiny_model()
+    with torch.no_grad():  # D says p = 0.25 for every bit, whatever it is given
+        model.decoder.head.weight.zero_()
+        model.decoder.head.bias.fill_(-math.log(3.0))
+        model.decoder.copy_gain.zero_()
+    action = {"action": torch.nn.functional.one_hot(torch.zeros(200, dtype=torch.long), 9).bool()}
+
+    def step(seed, sample_bits=True):
+        env = WorldModelEnv(model, like=sim, seed=seed, sample_bits=sample_bits)
+        env.reset()
+        return env.step(TensorDict(action, batch_size=[200]))["next", "binary_obs"]
+
+    assert step(0, sample_bits=False).sum() == 0  # thresholded at 0.5: every bit off
+    bits = step(0)
+    assert set(bits.unique().tolist()) == {0.0, 1.0}
+    assert abs(bits.mean().item() - 0.25) < 0.01  # 163,200 draws
+    assert torch.equal(bits, step(0)) and not torch.equal(bits, step(1))
 
 
 def test_encoded_env_passes_check_env_specs():

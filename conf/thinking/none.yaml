@@ -5,3 +5,4 @@ n_thinking_trials: 0
 trial_steps: 30
 rewards: {}
 blank: false
+hide: []

@@ -10,5 +10,6 @@ rewards:                 # inside the imagination only (null: as in env), e.g. t
   fruit: null
   zombie_touch: null
 blank: false             # show all-zero observations while thinking (a baseline)
+hide: []                 # cells shown as empty while thinking, e.g. [zombie] (evaluation; session 16)
 plan: null               # evaluation only: the imagined trials take a scripted plan's actions, not the
                          # agent's (angel_door | cow_door | kill | stay; obelisk/planned.py), a causal test

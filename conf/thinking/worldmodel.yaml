@@ -10,3 +10,4 @@ rewards:                 # inside the imagination only (null: as in env), e.g. t
   fruit: null
   zombie_touch: null
 blank: false             # show all-zero observations while thinking (a baseline)
+hide: []                 # cells shown as empty while thinking, e.g. [zombie] (evaluation; session 16)

@@ -222,7 +222,7 @@ class AgentTrainer:
                 "curriculum/pool_mean_score": float(torch.nan_to_num(self.pool.scores).mean())}
 
     def evaluate(self) -> dict:
-        th = dict(self.cfg.thinking, mode=self.cfg.thinking.train_mode, rewards={}, blank=False)
+        th = dict(self.cfg.thinking, mode=self.cfg.thinking.train_mode, rewards={}, blank=False, hide=[])
         seed = self._episode_seed(self.episode, stream=2)
         result = evaluate(self.agent, self.env_cfg, th, self.cfg.train.eval_envs, seed=seed,
                           device=self.device)

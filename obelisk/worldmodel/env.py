@@ -63,16 +63,19 @@ class WorldModelEnv(EnvBase):
         seed: seeds the env's ``torch.Generator`` (latent sampling).
         default_start: the start used by a reset without ``init_state`` (a ``initial_state()``
             TensorDict); defaults to ``like.initial_state()``.
+        sample_bits: draw each predicted bit with D's output as its probability, instead of
+            thresholding at 0.5 (keeps a hedged mob's expected count; session 16: it does not
+            keep the mobs, ``scripts/worldmodel_diagnostics.py free-run --sample-bits``).
     """
 
     batch_locked = True
 
     def __init__(self, model: WorldModel, like: GridWorldEnv, seed: int = 0,
-                 default_start: TensorDictBase | None = None):
+                 default_start: TensorDictBase | None = None, sample_bits: bool = False):
         super().__init__(device=like.device, batch_size=like.batch_size)
         copy_specs(self, like)
         self.model = model.to(self.device).eval()
-        self.max_steps = like.max_steps
+        self.max_steps, self.sample_bits = like.max_steps, sample_bits
         start = like.initial_state() if default_start is None else default_start
         self.default_start = start.clone().to(self.device)
         batch, hidden = self.batch_size[0], model.sizes["hidden_predictor"]
@@ -127,6 +130,7 @@ class WorldModelEnv(EnvBase):
         logits, self._state = self.model.predictor(self._obs[:, None], one_hot[:, None], self._state)
         probs = torch.softmax(logits[:, 0].float(), dim=-1)
         index = torch.multinomial(probs, 1, generator=self.rng).squeeze(1)
-        self._obs, reward = self.model.decode_index(self._obs, action, index)
+        self._obs, reward = self.model.decode_index(self._obs, action, index,
+                                                    self.rng if self.sample_bits else None)
         self._t = self._t + 1
         return env_output(self._obs, reward, action, self._t, self.max_steps)
