@@ -161,7 +161,7 @@ class ThinkingEnv(EnvBase):
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         trial, thinking = self.trial(), self.thinking()
         # The inner envs' own ``_step``, as TransformedEnv calls its base env's: their outputs are
-        # complete (their specs are checked in the tests), and ``EnvBase.step`` costs ~0.5 ms more a step.
+        # complete (their specs are checked in the tests), and ``EnvBase.step``'s checks cost every step.
         nxt = (self.imagination if thinking else self.real)._step(tensordict.select("action"))
         # A planned imagination (obelisk.planned) takes its own action: the agent is shown that one.
         action = nxt.get("action_taken", tensordict["action"])
