@@ -140,6 +140,16 @@ def test_experiment_lookalike_keeps_every_task_and_its_twins_are_poison():
     assert poison == {t.name for t in pool.tasks if t.name.endswith("_poison")} and len(poison) == 6
 
 
+def test_experiment_angel_room_adds_the_angels_room_both_ways_round_to_lookalike():
+    from obelisk.curriculum import TaskPool
+    from obelisk.tasks.library import ANGEL_ROOM_STARTING
+    cfg = _compose("run_dir=unused", "experiment=angel_room")
+    assert tuple(cfg.curriculum.starting_tasks) == ANGEL_ROOM_STARTING
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(ANGEL_ROOM_STARTING) == 21
+    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
+    assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
+
+
 def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
     from obelisk.curriculum import TaskPool
     from obelisk.tasks.library import LOOKALIKE_STARTING

@@ -125,6 +125,28 @@ def test_digging_to_the_trees_among_zombies_beats_every_scripted_plan_without_it
     assert total.mean() > best_other + 10, (total.mean(), best_other)
 
 
+@pytest.mark.parametrize("name, turn", [("dig_to_the_angels", "LEFT"), ("dig_to_the_angels_mirror", "RIGHT")])
+def test_the_angels_room_is_the_test_map_without_zombies_and_its_killer_digs_the_door(name, turn):
+    # Session 17: the test map's walls, doors, cow and killer, no zombie, trees at the back of the
+    # angels' room. Pick the killer below, walk to below the angels' door and dig it.
+    import scenarios
+    from obelisk.tasks import test_task
+    from obelisk.tasks.library import starting_tasks
+    task, test = starting_tasks([name])[0], test_task()
+    if name.endswith("_mirror"):
+        test = Task(tuple(tuple(reversed(row)) for row in test.rows))
+    same = [(r, c) for r in range(C.SIZE) for c in range(C.SIZE) if task.rows[r][c] == test.rows[r][c]]
+    assert {test.rows[r][c] for r in range(C.SIZE) for c in range(C.SIZE) if (r, c) not in same} <= {C.ANGEL, C.ZOMBIE}
+    assert task.contains_all(("angel", "killer")) and not task.contains_all(("zombie",))
+    env = scenarios.make_env(task.to_ascii())
+    door = 2 * C.SIZE + (3 if turn == "LEFT" else 5)
+    assert env.world.grid[0].flatten()[door] == C.DIGGABLE
+    scenarios.play(env, [scenarios.DOWN, scenarios.UP, scenarios.UP, getattr(scenarios, turn), scenarios.DROP_UP])
+    # Dug and spent (an angel may step into the doorway in the same step).
+    assert env.world.grid[0].flatten()[door] in (C.EMPTY, C.ANGEL) and env.world.carried[0] == C.EMPTY
+    assert not (env.world.grid[0] == C.KILLER).any()
+
+
 @pytest.mark.parametrize("name, side, sealed", [("free_the_angels_here", "left", True),
                                                 ("free_the_angels_open", "left", False),
                                                 ("free_the_angels_open_mirror", "right", False),

@@ -1,0 +1,22 @@
+# @package _global_
+# Session 17: experiment=lookalike with the test task's map minus its zombies, two fruit trees
+# among the angels, both ways round (dig_to_the_angels, dig_to_the_angels_mirror;
+# obelisk/tasks/library.py). Session 16 found that imagined angels lower the real trial's
+# door: no other training map with angels and a killer has a door to dig, and after imagined
+# angels the agent leaves the killer where it lies. Here the killer pays, by digging into the
+# angels' room. Still no zombie + angel + killer. 21 tasks x 10 replicas.
+#   python run.py experiment=angel_room
+# Session 17 warm-started it from the shipped agent (docs/results.md):
+#   python run.py experiment=angel_room train.init_agent=checkpoints/cpu/agent.pt \
+#     curriculum.warmup_episodes=0 curriculum.pretrain_episodes=1500 train.episodes=600
+defaults:
+  - lookalike
+curriculum:
+  n_tasks: 21
+  starting_tasks: [pick_and_drop, kill_zombies, kill_cows, dig_ahead, dig_the_door,
+                   cows_not_angels, angels_kill_zombies, avoid_zombies, free_the_angels_here,
+                   dig_the_door_near, dig_the_door_zombies, dig_the_door_zombies_mirror,
+                   dig_or_kill, dig_ahead_poison, dig_the_door_near_poison, dig_the_door_poison,
+                   dig_or_kill_poison, dig_the_door_zombies_poison, dig_the_door_zombies_mirror_poison,
+                   dig_to_the_angels, dig_to_the_angels_mirror]
+  keep_starting: 21
