@@ -283,14 +283,16 @@ STARTING_TASKS_ASCII = {
         .........
         .Z.....Z.
     """,
-    # The test task's map with its zombies gone and two fruit trees at the back of the angels' room (session 17,
-    # ``experiment=angel_room``): dig the angels' door with the killer and harvest behind it.
+    # The test task's map with its zombies gone and two fruit trees in the angels' room (session 17,
+    # ``experiment=angel_room``): dig the angels' door with the killer and harvest behind it. With
+    # the room full (six angels, two trees at the back) a fixed plan of digging and harvesting
+    # earned 0.00 a trial; here 3.10 (four angels, the trees above the doorway; dig_the_door 4.00).
     # Every other training map with angels and a killer shows no door to dig (the withheld
     # zombie + angel + killer leaves out the test map's own), and after imagined angels the
     # agent left the killer where it lay (session 16). Allowed: angel + killer, no zombie.
     "dig_to_the_angels": """
-        TAAA#..C.
-        TAAA#....
+        AATT#..C.
+        AA..#....
         ###D#D###
         .........
         ....@....
@@ -300,8 +302,8 @@ STARTING_TASKS_ASCII = {
         .........
     """,
     "dig_to_the_angels_mirror": """
-        .C..#AAAT
-        ....#AAAT
+        .C..#TTAA
+        ....#..AA
         ###D#D###
         .........
         ....@....
