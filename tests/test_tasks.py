@@ -147,6 +147,32 @@ def test_the_angels_room_is_the_test_map_without_zombies_and_its_killer_digs_the
     assert not (env.world.grid[0] == C.KILLER).any()
 
 
+def test_the_angels_rooms_fruit_is_reached_by_a_fixed_plan_but_not_in_a_full_room():
+    # Session 17's first angels' room held six angels and two trees at the back: every cell
+    # taken, so a fixed plan (dig, step in, harvest) earned nothing. The shipped map leaves
+    # two cells free, below its trees.
+    import torch
+    from scenarios import DOWN, DROP_UP, LEFT, RIGHT, UP
+    from obelisk.env import rules
+    from obelisk.env.rules import Dynamics, Rewards, World
+    from obelisk.tasks.library import starting_tasks
+    full = Task.from_ascii(test_task().to_ascii().replace("AAAA#..C.", "TAAA#..C.").replace("AAAA#....", "TAAA#...."))
+    plan = ([DOWN, UP, UP, LEFT, DROP_UP, UP, UP] + [UP, LEFT, UP, RIGHT] * 6)[:30]
+    means = []
+    for task in (starting_tasks(["dig_to_the_angels"])[0], full):
+        envs, generator = 300, torch.Generator().manual_seed(0)
+        grid = torch.tensor(task.rows, dtype=torch.uint8)
+        grid = torch.where(grid == C.ZOMBIE, torch.tensor(C.EMPTY, dtype=torch.uint8), grid)
+        grid = grid.expand(envs, -1, -1).clone()
+        world, total = World(grid, torch.zeros(envs, dtype=torch.uint8), torch.zeros_like(grid)), torch.zeros(envs)
+        for action in plan:
+            world, reward = rules.step(world, torch.full((envs,), action), rules.sample_draws(generator, envs),
+                                       Rewards(), Dynamics())
+            total += reward
+        means.append(total.mean().item())
+    assert means[0] > 2.0 and means[1] == 0.0, means
+
+
 @pytest.mark.parametrize("name, side, sealed", [("free_the_angels_here", "left", True),
                                                 ("free_the_angels_open", "left", False),
                                                 ("free_the_angels_open_mirror", "right", False),
