@@ -6,9 +6,11 @@
 # angels the agent leaves the killer where it lies. Here the killer pays, by digging into the
 # angels' room. Still no zombie + angel + killer. 21 tasks x 10 replicas.
 #   python run.py experiment=angel_room
-# Session 17 warm-started it from the shipped agent (docs/results.md):
-#   python run.py experiment=angel_room train.init_agent=checkpoints/cpu/agent.pt \
-#     curriculum.warmup_episodes=0 curriculum.pretrain_episodes=1500 train.episodes=600
+# Session 17 warm-started it from the session-11 agent, shipped until then, and ran 1200 episodes
+# (to 600, then resume=true; docs/results.md). Its end is the shipped agent since session 17.
+#   git show 721b596:checkpoints/cpu/agent.pt > s11_agent.pt
+#   python run.py experiment=angel_room train.init_agent=s11_agent.pt curriculum.warmup_episodes=0 \
+#     curriculum.pretrain_episodes=1500 train.episodes=1200 train.eval_every=150 train.eval_envs=1000
 defaults:
   - lookalike
 curriculum:

@@ -26,6 +26,10 @@ agent:
     standardize_advantage: false
     per_task_advantage: true
     reward_prediction_coeff: 0.0
+    imagined_reward_coeff: 0.0
+    mirror_coeff: 0.0
+    mirror_teacher: current
+    mirror_both_sides: false
     gradient: recompute
   optim:
     _target_: torch.optim.Adam
@@ -55,7 +59,7 @@ worldmodel:
   checkpoint: worldmodel.pt
 curriculum:
   _target_: obelisk.curriculum.TaskPool
-  n_tasks: 19
+  n_tasks: 21
   replicas: 10
   pretrain_episodes: 1500
   generate_every: 10
@@ -65,7 +69,7 @@ curriculum:
   - angel
   - killer
   baseline: first_trial
-  keep_starting: 19
+  keep_starting: 21
   starting_tasks:
   - pick_and_drop
   - kill_zombies
@@ -86,6 +90,8 @@ curriculum:
   - dig_or_kill_poison
   - dig_the_door_zombies_poison
   - dig_the_door_zombies_mirror_poison
+  - dig_to_the_angels
+  - dig_to_the_angels_mirror
   warmup_episodes: 0
   warmup_tasks:
   - pick_and_drop
@@ -101,6 +107,7 @@ curriculum:
   - dig_the_door_zombies
   - dig_the_door_zombies_mirror
   warmup_thinking: none
+  random_flip: false
 thinking:
   mode: simulator
   train_mode: simulator
@@ -113,6 +120,8 @@ thinking:
     fruit: null
     zombie_touch: null
   blank: false
+  hide: []
+  plan: null
 logger:
   backend: csv
   csv: true
@@ -121,15 +130,15 @@ logger:
 stage: train_agent
 seed: 0
 device: auto
-resume: false
+resume: true
 run_dir: ${hydra:runtime.output_dir}
 train:
-  episodes: 1000
-  eval_every: 250
+  episodes: 1200
+  eval_every: 150
   eval_envs: 1000
   checkpoint_every: 50
   log_every: 10
-  init_agent: /work/runs/s10/zd/snaps/agent_1250.pt
+  init_agent: checkpoints/cpu/agent.pt
 eval:
   n_envs: 5000
   modes: null
