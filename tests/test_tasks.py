@@ -127,7 +127,7 @@ def test_digging_to_the_trees_among_zombies_beats_every_scripted_plan_without_it
 
 @pytest.mark.parametrize("name, turn", [("dig_to_the_angels", "LEFT"), ("dig_to_the_angels_mirror", "RIGHT")])
 def test_the_angels_room_is_the_test_map_without_zombies_and_its_killer_digs_the_door(name, turn):
-    # Session 17: the test map's walls, doors, cow and killer, no zombie, trees at the back of the
+    # Session 17: the test map's walls, doors, cow and killer, no zombie, two trees in the
     # angels' room. Pick the killer below, walk to below the angels' door and dig it.
     import scenarios
     from obelisk.tasks import test_task

@@ -2,7 +2,7 @@
 # Session 17: experiment=lookalike with the test task's map minus its zombies, two fruit trees
 # among the angels, both ways round (dig_to_the_angels, dig_to_the_angels_mirror;
 # obelisk/tasks/library.py). Session 16 found that imagined angels lower the real trial's
-# door: no other training map with angels and a killer has a door to dig, and after imagined
+# door: no other starting map with angels and a killer has a door to dig, and after imagined
 # angels the agent leaves the killer where it lies. Here the killer pays, by digging into the
 # angels' room. Still no zombie + angel + killer. 21 tasks x 10 replicas.
 #   python run.py experiment=angel_room

@@ -287,7 +287,7 @@ STARTING_TASKS_ASCII = {
     # ``experiment=angel_room``): dig the angels' door with the killer and harvest behind it. With
     # the room full (six angels, two trees at the back) a fixed plan of digging and harvesting
     # earned 0.00 a trial; here 3.10 (four angels, the trees above the doorway; dig_the_door 4.00).
-    # Every other training map with angels and a killer shows no door to dig (the withheld
+    # Every other starting map with angels and a killer shows no door to dig (the withheld
     # zombie + angel + killer leaves out the test map's own), and after imagined angels the
     # agent left the killer where it lay (session 16). Allowed: angel + killer, no zombie.
     "dig_to_the_angels": """
