@@ -173,12 +173,16 @@ def outcomes_table(results: list[dict]) -> str:
     rows = [r for r in results if r.get("outcomes")]
     if not rows:
         return ""
-    head = ["thinking", "trial"] + list(OUTCOMES) + ["zombies left"]
+    head = ["thinking", "trial"] + list(OUTCOMES) + ["zombies left", "door dug at step", "zombies left, door dug",
+                                                     "agent at the door, door dug"]
     lines = ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
-        for k, left in enumerate(r["outcomes"]["zombies_left"]):
-            shares = [f"{r['outcomes'][name][k]:.3f}" for name in OUTCOMES]
-            lines.append("| " + " | ".join([r["thinking"], str(k + 1)] + shares + [f"{left:.2f}"]) + " |")
+        out = r["outcomes"]
+        for k, left in enumerate(out["zombies_left"]):
+            shares = [f"{out[name][k]:.3f}" for name in OUTCOMES]
+            dug = [f"{out[name][k]:.2f}" if out.get(name) and out[name][k] is not None else "-"
+                   for name in ("door_step", "zombies_left_door_dug", "at_door_door_dug")]
+            lines.append("| " + " | ".join([r["thinking"], str(k + 1)] + shares + [f"{left:.2f}"] + dug) + " |")
     return "\n".join(lines) + "\n"
 
 

@@ -52,22 +52,46 @@ def killer_outcomes(start: World, end: World, angel_door: torch.Tensor) -> dict[
 
 
 class OutcomeRecorder:
-    """A ``ThinkingEnv`` recorder keeping the true world at the end of each trial (all envs)."""
+    """A ``ThinkingEnv`` recorder keeping the true world at the end of each trial (all envs), and the
+    step of each trial (1 to ``trial_steps``) at which the angels' door was first dug (0: never)."""
 
     def start(self, env):
         init = env.real.initial_state()
         self.initial = World(init["grid"].clone(), init["carried"].clone(), init["regrow"].clone())
         self.angel_door = init["doors"].clone()
         self.end: list[World | None] = [None] * env.n_trials
+        self.steps = [0] * env.n_trials
+        self.door_step = [torch.zeros(self.initial.grid.shape[0], dtype=torch.long) for _ in range(env.n_trials)]
 
     def step(self, trial, seen_obs, true_world: World, perceived, true_reward):
         self.end[trial] = World(true_world.grid.clone(), true_world.carried.clone(), true_world.regrow)
+        self.steps[trial] += 1
+        dug = ((self.initial.grid == C.DIGGABLE) & (true_world.grid != C.DIGGABLE) & self.angel_door).flatten(1).any(1)
+        first = dug & (self.door_step[trial] == 0)
+        self.door_step[trial] = torch.where(first, self.steps[trial], self.door_step[trial])
 
     def summary(self) -> dict:
-        """``{outcome: [share per trial]}`` plus ``zombies_left``: the mean count at each trial's end."""
-        shares = {name: [] for name in OUTCOMES + ("zombies_left",)}
-        for end in self.end:
+        """``{outcome: [share per trial]}`` plus ``zombies_left`` (the mean count at each trial's end),
+        and, among the envs whose angels' door was dug in the trial (None where none was),
+        ``door_step`` (the mean step it was first dug), ``zombies_left_door_dug`` and
+        ``at_door_door_dug`` (the share whose agent ends the trial on the door's cell or next to it,
+        where it keeps the angels in)."""
+        names = ("zombies_left", "door_step", "zombies_left_door_dug", "at_door_door_dug")
+        shares = {name: [] for name in OUTCOMES + names}
+        for end, door_step in zip(self.end, self.door_step):
             for name, hit in killer_outcomes(self.initial, end, self.angel_door).items():
                 shares[name].append(round(float(hit.float().mean()), 4))
-            shares["zombies_left"].append(round(float(_count(end.grid, C.ZOMBIE).float().mean()), 4))
+            left, dug = _count(end.grid, C.ZOMBIE).float(), door_step > 0
+            at_door = ((end.grid == C.AGENT) & _with_neighbours(self.angel_door)).flatten(1).any(1).float()
+            shares["zombies_left"].append(round(float(left.mean()), 4))
+            for name, value, digits in (("door_step", door_step.float(), 2), ("zombies_left_door_dug", left, 4),
+                                        ("at_door_door_dug", at_door, 4)):
+                shares[name].append(round(float(value[dug].mean()), digits) if dug.any() else None)
         return shares
+
+
+def _with_neighbours(cells: torch.Tensor) -> torch.Tensor:
+    """``[B, 9, 9]`` bool: the cells and their four neighbours (where the agent plugs a doorway)."""
+    padded = torch.nn.functional.pad(cells.float(), (1, 1, 1, 1))
+    near = padded[:, 1:-1, 1:-1] + padded[:, :-2, 1:-1] + padded[:, 2:, 1:-1] + padded[:, 1:-1, :-2] + padded[:, 1:-1, 2:]
+    return near > 0
