@@ -33,7 +33,9 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
     Returns ``{"thinking", "n_envs", "trial_reward": [...], "door_open": [...]}``;
     ``door_open`` is None when the map has no room of angels behind a diggable door; with one,
     ``outcomes`` gives per trial the share of envs that spent the killer on each of
-    ``obelisk.outcomes.OUTCOMES`` and the zombies left. Also
+    ``obelisk.outcomes.OUTCOMES`` and the zombies left; among the envs whose angels' door was dug,
+    when it was, the zombies left and whether the agent stayed at the door
+    (``OutcomeRecorder.summary``). Also
     ``trial_reward_se`` (standard errors over the envs) and ``real_minus_first``: the mean and
     standard error over envs of (last-trial reward - first-trial reward), the thinking gain.
     """

@@ -231,7 +231,7 @@ class AgentTrainer:
         for side, (shares, _) in (result["door_by_side"] or {}).items():  # one-sided agents (session 14)
             metrics.update({f"eval/trial{k + 1}_door_open_{side}": v for k, v in enumerate(shares or ())})
         for name, shares in (result["outcomes"] or {}).items():  # where the killer went
-            metrics.update({f"eval/trial{k + 1}_{name}": v for k, v in enumerate(shares)})
+            metrics.update({f"eval/trial{k + 1}_{name}": v for k, v in enumerate(shares) if v is not None})
         if th["n_thinking_trials"] and th["mode"] != "none":  # what the imagined trials are worth
             blank = evaluate(self.agent, self.env_cfg, dict(th, blank=True), self.cfg.train.eval_envs,
                              seed=seed, device=self.device)
