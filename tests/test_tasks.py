@@ -170,7 +170,7 @@ def test_the_angels_rooms_fruit_is_reached_by_a_fixed_plan_but_not_in_a_full_roo
                                        Rewards(), Dynamics())
             total += reward
         means.append(total.mean().item())
-    assert means[0] > 2.0 and means[1] == 0.0, means
+    assert means[0] > 2.0 and means[1] == 0.0, means  # 3.18 and 0.00
 
 
 @pytest.mark.parametrize("name, side, sealed", [("free_the_angels_here", "left", True),

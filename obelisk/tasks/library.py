@@ -286,7 +286,7 @@ STARTING_TASKS_ASCII = {
     # The test task's map with its zombies gone and two fruit trees in the angels' room (session 17,
     # ``experiment=angel_room``): dig the angels' door with the killer and harvest behind it. With
     # the room full (six angels, two trees at the back) a fixed plan of digging and harvesting
-    # earned 0.00 a trial; here 3.10 (four angels, the trees above the doorway; dig_the_door 4.00).
+    # earned 0.00 a trial; here 3.18 (four angels, the trees above the doorway; tests/test_tasks.py).
     # Every other starting map with angels and a killer shows no door to dig (the withheld
     # zombie + angel + killer leaves out the test map's own), and after imagined angels the
     # agent left the killer where it lay (session 16). Allowed: angel + killer, no zombie.
