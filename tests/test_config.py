@@ -150,6 +150,18 @@ def test_experiment_angel_room_adds_the_angels_room_both_ways_round_to_lookalike
     assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
 
 
+def test_experiment_angel_room_wide_swaps_the_hideout_map_for_the_wide_ones():
+    from obelisk.curriculum import TaskPool
+    from obelisk.tasks.library import ANGEL_ROOM_STARTING
+    cfg = _compose("run_dir=unused", "experiment=angel_room_wide")
+    names = list(cfg.curriculum.starting_tasks)
+    assert set(ANGEL_ROOM_STARTING) - set(names) == {"free_the_angels_here"}
+    assert set(names) - set(ANGEL_ROOM_STARTING) == {"free_the_angels_wide", "free_the_angels_wide_mirror"}
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(names) == 22
+    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
+    assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
+
+
 def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
     from obelisk.curriculum import TaskPool
     from obelisk.tasks.library import LOOKALIKE_STARTING
