@@ -123,6 +123,9 @@ class TrainConfig:
     checkpoint_every: int = MISSING
     log_every: int = MISSING
     init_agent: Optional[str] = None  # start from this agent's weights (agent.pt or agent_training.pt)
+    average_decay: float = 0.0  # > 0: also keep an exponential moving average of the weights (decay per
+                                # episode), evaluated beside them (eval_average/) and written as agent_average.pt
+    snapshot_every: int = 0  # > 0: also write agent_<episode>.pt (and agent_average_<episode>.pt) this often
 
 
 @dataclass

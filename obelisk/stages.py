@@ -42,13 +42,12 @@ def manifest(cfg: DictConfig, **extra) -> dict:
 
 
 def _train_agent(cfg: DictConfig, logger: RunLogger):
-    from obelisk.agent import save_agent
     from obelisk.train.agent import train_agent
 
     with progress_bar(total=cfg.train.episodes, desc="agent", unit="ep") as bar:
         trainer = train_agent(cfg, cfg.run_dir, logger, progress=bar)
     path = os.path.join(cfg.run_dir, "agent.pt")
-    save_agent(path, trainer.agent, manifest(cfg, episodes=trainer.episode, **trainer.last_eval))
+    trainer.export(path, manifest(cfg, episodes=trainer.episode))  # and agent_average.pt, if kept
     if os.path.isdir(os.path.join(cfg.run_dir, "csv")):  # Figure 4, from the evaluation logs
         from obelisk.plots import plot_training_curve
 

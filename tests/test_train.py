@@ -366,3 +366,61 @@ def test_curriculum_random_flip_mirrors_some_training_envs_and_the_imagination_w
     assert bool(mirrored.any()) is flip
     assert ((start == task_grid).flatten(1).all(1) | mirrored).all()
     assert torch.equal(env.imagination.world.grid, start)
+
+
+def test_the_weight_average_follows_training_resumes_and_is_exported(smoke_cfg, tmp_path):
+    """``train.average_decay``: after episode 1 the average is the weights, then decay x old + rest x new."""
+    from obelisk.agent.checkpoint import load_agent
+
+    def averaged(trainer):
+        return {k: v.clone() for k, v in trainer.average.agent.state_dict().items()}
+
+    straight = AgentTrainer(smoke_cfg("train.average_decay=0.75"), str(tmp_path / "straight.pt"))
+    straight.step()
+    first = _weights(straight)
+    assert all(torch.equal(first[k], v) for k, v in averaged(straight).items())
+    straight.step()
+    second = _weights(straight)
+    for key, value in averaged(straight).items():
+        assert torch.allclose(value, 0.75 * first[key] + 0.25 * second[key]), key
+    assert not torch.equal(averaged(straight)["lstm.lstm.weight_ih_l0"], second["lstm.lstm.weight_ih_l0"])
+
+    split = AgentTrainer(smoke_cfg("train.average_decay=0.75"), str(tmp_path / "split.pt"))
+    split.step()
+    split.save()
+    resumed = AgentTrainer(smoke_cfg("train.average_decay=0.75"), str(tmp_path / "split.pt"))
+    resumed.load()
+    resumed.step()
+    for key, value in averaged(straight).items():
+        assert torch.equal(value, averaged(resumed)[key]), key
+    plain = AgentTrainer(smoke_cfg(), str(tmp_path / "plain.pt"))
+    plain.save()
+    with pytest.raises(CheckpointError, match="average_decay"):  # the file has no average to resume
+        AgentTrainer(smoke_cfg("train.average_decay=0.75"), str(tmp_path / "plain.pt")).load()
+
+    metrics = straight.evaluate()
+    assert {"eval/trial4_door_open", "eval_average/trial4_door_open"} <= set(metrics)
+    paths = straight.export(str(tmp_path / "agent_2.pt"), {"episodes": 2})
+    assert [os.path.basename(p) for p in paths] == ["agent_2.pt", "agent_average_2.pt"]
+    env = straight._env.base_env.real
+    exported, manifest = load_agent(paths[1], env.observation_spec, env.action_spec)
+    assert manifest["average_decay"] == 0.75 and "eval_average/trial4_door_open" in manifest
+    for key, value in exported.state_dict().items():
+        assert torch.equal(value, averaged(straight)[key]), key
+    with pytest.raises(ValueError, match=r"train.average_decay=1.5 must lie strictly between 0 and 1"):
+        AgentTrainer(smoke_cfg("train.average_decay=1.5"), str(tmp_path / "bad.pt"))
+
+
+def test_snapshot_every_writes_the_agent_and_its_average_at_those_episodes(smoke_cfg, tmp_path):
+    from obelisk.train.agent import train_agent
+
+    class NoLogger:
+        def log(self, metrics, step):
+            pass
+
+    cfg = smoke_cfg("train.episodes=4", "train.snapshot_every=2", "train.average_decay=0.5")
+    train_agent(cfg, str(tmp_path), NoLogger())
+    written = sorted(p.name for p in tmp_path.glob("agent_*.pt"))
+    assert written == ["agent_2.pt", "agent_4.pt", "agent_average_2.pt", "agent_average_4.pt",
+                       "agent_training.pt"]
+    assert load_checkpoint(str(tmp_path / "agent_2.pt"), "agent")["manifest"]["episodes"] == 2

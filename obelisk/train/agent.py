@@ -16,11 +16,12 @@ from torchrl.objectives import A2CLoss, ValueEstimators
 
 from obelisk.agent.mirror import MirrorDistillation
 from obelisk.env import GridWorldEnv
-from obelisk.evaluate import evaluate
 from obelisk.tasks import test_task
 from obelisk.thinking import make_thinking_env
+from obelisk.train.averaging import WeightAverage
 from obelisk.train.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from obelisk.train.logging import trim_scalar_logs
+from obelisk.train.metrics import evaluation_metrics
 from obelisk.train.rollout import play_episode
 
 ESTIMATORS = {"gae": ValueEstimators.GAE, "mc": ValueEstimators.TD1}
@@ -85,6 +86,8 @@ class AgentTrainer:
         self.mirror = (MirrorDistillation(self.agent, loss_cfg.mirror_coeff, loss_cfg.mirror_teacher,
                                           loss_cfg.mirror_both_sides)
                        if loss_cfg.get("mirror_coeff", 0.0) else None)
+        decay = cfg.train.get("average_decay", 0.0)  # an average of the weights, evaluated beside them
+        self.average = WeightAverage(self.agent, decay) if decay else None
         self.episode = 0
         self.last_eval: dict = {}
         self._env, self._env_tasks = None, None
@@ -158,6 +161,8 @@ class AgentTrainer:
         grad_norm = torch.nn.utils.clip_grad_norm_(self.agent.parameters(),
                                                    self.cfg.agent.loss.max_grad_norm)
         self.optim.step()
+        if self.average is not None:
+            self.average.update(self.agent)
         means = trial_return.mean(0).tolist()
         prefix = "train/warmup_" if warmup else "train/"
         metrics = {f"{prefix}trial{k + 1}_reward": v for k, v in enumerate(means)}
@@ -222,21 +227,13 @@ class AgentTrainer:
                 "curriculum/pool_mean_score": float(torch.nan_to_num(self.pool.scores).mean())}
 
     def evaluate(self) -> dict:
+        """The test task's figures under ``eval/`` (and the weight average's under ``eval_average/``)."""
         th = dict(self.cfg.thinking, mode=self.cfg.thinking.train_mode, rewards={}, blank=False, hide=[])
-        seed = self._episode_seed(self.episode, stream=2)
-        result = evaluate(self.agent, self.env_cfg, th, self.cfg.train.eval_envs, seed=seed,
-                          device=self.device)
-        metrics = {f"eval/trial{k + 1}_reward": v for k, v in enumerate(result["trial_reward"])}
-        metrics.update({f"eval/trial{k + 1}_door_open": v for k, v in enumerate(result["door_open"])})
-        for side, (shares, _) in (result["door_by_side"] or {}).items():  # one-sided agents (session 14)
-            metrics.update({f"eval/trial{k + 1}_door_open_{side}": v for k, v in enumerate(shares or ())})
-        for name, shares in (result["outcomes"] or {}).items():  # where the killer went
-            metrics.update({f"eval/trial{k + 1}_{name}": v for k, v in enumerate(shares) if v is not None})
-        if th["n_thinking_trials"] and th["mode"] != "none":  # what the imagined trials are worth
-            blank = evaluate(self.agent, self.env_cfg, dict(th, blank=True), self.cfg.train.eval_envs,
-                             seed=seed, device=self.device)
-            metrics["eval/blank_real_reward"] = blank["trial_reward"][-1]
-            metrics["eval/thinking_value"] = result["trial_reward"][-1] - blank["trial_reward"][-1]
+        run = dict(env_cfg=self.env_cfg, thinking=th, n_envs=self.cfg.train.eval_envs,
+                   seed=self._episode_seed(self.episode, stream=2), device=self.device)
+        metrics = evaluation_metrics(self.agent, "eval", **run)
+        if self.average is not None:  # the same seed: the same draws for both
+            metrics.update(evaluation_metrics(self.average.agent, "eval_average", **run))
         self.last_eval = metrics
         return metrics
 
@@ -246,14 +243,16 @@ class AgentTrainer:
                 "egocentric_radius": self.agent.egocentric_radius,
                 "reward_prediction": self.reward_head is not None, "n_tasks": self.pool.n_tasks,
                 "replicas": self.pool.replicas,
-                **({"mirror_teacher": "frozen"} if self.mirror and self.mirror.teacher is not None else {})}
+                **({"mirror_teacher": "frozen"} if self.mirror and self.mirror.teacher is not None else {}),
+                **({"average_decay": self.average.decay} if self.average is not None else {})}
 
     def save(self) -> None:
         payload = {"episode": self.episode, "agent": self.agent.state_dict(),
                    "optim": self.optim.state_dict(), "pool": self.pool.state_dict(),
                    "advantage_norm": self._advantage_norm_state(),
                    "mirror_teacher": None if self.mirror is None else self.mirror.state_dict(),
-                   "reward_head": None if self.reward_head is None else self.reward_head.state_dict()}
+                   "reward_head": None if self.reward_head is None else self.reward_head.state_dict(),
+                   "average": None if self.average is None else self.average.state_dict()}
         save_checkpoint(self.checkpoint_path, payload, kind="agent_training", signature=self.signature())
         self._write_pool_history()
 
@@ -272,11 +271,26 @@ class AgentTrainer:
         if self.reward_head is not None:  # the signature guarantees that the file has one
             self.reward_head.load_state_dict(state["reward_head"])
         self.pool.load_state_dict(state["pool"])
+        if self.average is not None:  # the signature guarantees that the file has one
+            self.average.load_state_dict(state["average"])
         if self.mirror is not None:  # the signature guarantees a frozen teacher's weights
             self.mirror.load_state_dict(state.get("mirror_teacher"))
         if state.get("advantage_norm") is not None and self.loss.advantage_norm is not None:
             self.loss.advantage_norm.load_state_dict(state["advantage_norm"])
         self.episode = state["episode"]
+
+    def export(self, path: str, manifest: dict) -> list[str]:
+        """Write the agent alone to ``path`` (and its weight average beside it, ``agent_average*.pt``)."""
+        from obelisk.agent.checkpoint import save_agent
+
+        manifest = {**manifest, **self.last_eval}
+        save_agent(path, self.agent, manifest)
+        if self.average is None:
+            return [path]
+        average_path = os.path.join(os.path.dirname(path),
+                                    os.path.basename(path).replace("agent", "agent_average", 1))
+        save_agent(average_path, self.average.agent, {**manifest, "average_decay": self.average.decay})
+        return [path, average_path]
 
     def _advantage_norm_state(self):
         norm = self.loss.advantage_norm
@@ -311,6 +325,8 @@ def train_agent(cfg, run_dir: str, logger, progress=None) -> AgentTrainer:
             logger.log(metrics, step=done)
         if done % train.checkpoint_every == 0 or done == train.episodes:
             trainer.save()
+        if train.get("snapshot_every") and done % train.snapshot_every == 0:
+            trainer.export(os.path.join(run_dir, f"agent_{done}.pt"), {"episodes": done})
         if progress is not None:
             progress.update(1)
             progress.set_postfix({k.split("/")[-1]: round(v, 2) for k, v in metrics.items()
