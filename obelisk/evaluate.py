@@ -51,7 +51,8 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
                             thinking_cfg["trial_steps"], thinking_cfg.get("rewards") or None,
                             thinking_cfg.get("blank", False), worldmodel,
                             decoy_shift=replicas if decoy else 0, plan=thinking_cfg.get("plan"),
-                            hide=thinking_cfg.get("hide") or ())
+                            hide=thinking_cfg.get("hide") or (),
+                            latent_temperature=thinking_cfg.get("latent_temperature", 1.0))
     has_door = bool(real.has_angel_door().all())
     recorder = env.recorder = OutcomeRecorder() if has_door else None
     final = run_episode(agent, env, seed)

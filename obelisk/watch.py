@@ -73,7 +73,8 @@ def watch(agent, env_cfg: dict, thinking_cfg: dict, task, seed: int, out_dir: st
     real = GridWorldEnv([task], replicas=1, seed=seed, random_flip=task.name == "test", **env_cfg)
     env = make_thinking_env(real, thinking_cfg["mode"], seed, thinking_cfg["n_thinking_trials"],
                             thinking_cfg["trial_steps"], thinking_cfg.get("rewards") or None,
-                            thinking_cfg.get("blank", False), worldmodel)
+                            thinking_cfg.get("blank", False), worldmodel,
+                            latent_temperature=thinking_cfg.get("latent_temperature", 1.0))
     torch.manual_seed(seed)
     env.set_seed(seed)
     rec = env.recorder = TrialRecorder()

@@ -51,13 +51,14 @@ def _count(obs: torch.Tensor, code: int) -> float:
     return obs[..., (code - 1) * C.N_CELLS:code * C.N_CELLS].sum(-1).float().mean().item()
 
 
-def free_run(cfg, checkpoint: str, sample_bits: bool = False) -> None:
+def free_run(cfg, checkpoint: str, sample_bits: bool = False, temperature: float = 1.0) -> None:
     model, _ = load_worldmodel(checkpoint, sizes=dict(cfg.worldmodel.sizes))
     training = random_tasks(100, torch.Generator().manual_seed(3), withheld=tuple(cfg.curriculum.withheld))
     print("tasks | step | simulator: zombies cows angels agent | world model: zombies cows angels agent")
     for name, tasks, replicas in (("test", [test_task()], 500), ("training", training, 5)):
         sim = GridWorldEnv(tasks, replicas=replicas, seed=1, max_steps=30)
-        imagined = WorldModelEnv(model, like=sim, seed=1, sample_bits=sample_bits)
+        imagined = WorldModelEnv(model, like=sim, seed=1, sample_bits=sample_bits,
+                                 latent_temperature=temperature)
         torch.manual_seed(0)
         actions = torch.randint(0, 9, (30, sim.batch_size[0]))
         true = sim.reset()
@@ -104,13 +105,15 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--sample-bits", action="store_true",
                         help="free-run: draw each predicted bit from D's output instead of thresholding")
+    parser.add_argument("--temperature", type=float, default=1.0,
+                        help="free-run: P's sampling temperature (0: its most likely latent)")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     cfg = _config()
     if args.what == "metrics":
         metrics(cfg, args.checkpoint)
     elif args.what == "free-run":
-        free_run(cfg, args.checkpoint, args.sample_bits)
+        free_run(cfg, args.checkpoint, args.sample_bits, args.temperature)
     else:
         ed_probe(cfg, args.steps, [float(g) for g in args.gains.split(",")], args.hidden, args.reward_weight)
 

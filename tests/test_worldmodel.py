@@ -120,6 +120,22 @@ def test_sampled_bits_follow_ds_probabilities_under_the_envs_seed():
     assert torch.equal(bits, step(0)) and not torch.equal(bits, step(1))
 
 
+def test_latent_temperature_sharpens_ps_draws_and_zero_takes_its_most_likely_latent():
+    env = WorldModelEnv(tiny_model(), like=GridWorldEnv([test_task()], replicas=4000), seed=0)
+    logits = torch.log(torch.tensor([0.5, 0.3, 0.2] + [0.0] * 13)).expand(4000, 16)
+
+    def shares(temperature):
+        env.latent_temperature = temperature
+        return torch.bincount(env._draw_latent(logits), minlength=16)[:3] / 4000
+
+    assert torch.allclose(shares(1.0), torch.tensor([0.5, 0.3, 0.2]), atol=0.03)
+    sharp = torch.tensor([25.0, 9.0, 4.0]) / 38  # p ** 2, renormalised
+    assert torch.allclose(shares(0.5), sharp, atol=0.03)
+    assert shares(0.0).tolist() == [1.0, 0.0, 0.0]
+    with pytest.raises(ValueError, match="latent temperature -1.0 must be >= 0"):
+        WorldModelEnv(tiny_model(), like=GridWorldEnv([test_task()]), latent_temperature=-1.0)
+
+
 def test_encoded_env_passes_check_env_specs():
     sim = GridWorldEnv([test_task()], replicas=2)
     env = EncodedEnv(sim, tiny_model())

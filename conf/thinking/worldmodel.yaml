@@ -11,3 +11,4 @@ rewards:                 # inside the imagination only (null: as in env), e.g. t
   zombie_touch: null
 blank: false             # show all-zero observations while thinking (a baseline)
 hide: []                 # cells shown as empty while thinking, e.g. [zombie] (evaluation; session 16)
+latent_temperature: 1.0  # world-model thinking: P's sampling temperature; 0: its most likely latent (not in the paper)

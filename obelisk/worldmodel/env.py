@@ -66,16 +66,22 @@ class WorldModelEnv(EnvBase):
         sample_bits: draw each predicted bit with D's output as its probability, instead of
             thresholding at 0.5 (keeps a hedged mob's expected count; session 16: it does not
             keep the mobs, ``scripts/worldmodel_diagnostics.py free-run --sample-bits``).
+        latent_temperature: P's logits are divided by it before the latent is drawn; 1 is the
+            paper's sampling, 0 takes P's most likely latent (not in the paper; session 19).
     """
 
     batch_locked = True
 
     def __init__(self, model: WorldModel, like: GridWorldEnv, seed: int = 0,
-                 default_start: TensorDictBase | None = None, sample_bits: bool = False):
+                 default_start: TensorDictBase | None = None, sample_bits: bool = False,
+                 latent_temperature: float = 1.0):
         super().__init__(device=like.device, batch_size=like.batch_size)
         copy_specs(self, like)
         self.model = model.to(self.device).eval()
         self.max_steps, self.sample_bits = like.max_steps, sample_bits
+        if not latent_temperature >= 0.0:
+            raise ValueError(f"latent temperature {latent_temperature} must be >= 0 (0: P's most likely latent)")
+        self.latent_temperature = float(latent_temperature)
         start = like.initial_state() if default_start is None else default_start
         self.default_start = start.clone().to(self.device)
         batch, hidden = self.batch_size[0], model.sizes["hidden_predictor"]
@@ -123,13 +129,19 @@ class WorldModelEnv(EnvBase):
         return env_output(self._obs, zeros, torch.zeros(batch, dtype=torch.long, device=self.device),
                           self._t, self.max_steps, with_reward=False)
 
+    def _draw_latent(self, logits: torch.Tensor) -> torch.Tensor:
+        """``[B]`` latent indices drawn from P's ``[B, 4096]`` logits at ``latent_temperature``."""
+        if self.latent_temperature == 0.0:
+            return logits.argmax(-1)
+        probs = torch.softmax(logits / self.latent_temperature, dim=-1)
+        return torch.multinomial(probs, 1, generator=self.rng).squeeze(1)
+
     @torch.no_grad()
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         action = tensordict["action"].to(torch.uint8).argmax(-1)
         one_hot = self.model.one_hot(action)
         logits, self._state = self.model.predictor(self._obs[:, None], one_hot[:, None], self._state)
-        probs = torch.softmax(logits[:, 0].float(), dim=-1)
-        index = torch.multinomial(probs, 1, generator=self.rng).squeeze(1)
+        index = self._draw_latent(logits[:, 0].float())
         self._obs, reward = self.model.decode_index(self._obs, action, index,
                                                     self.rng if self.sample_bits else None)
         self._t = self._t + 1
