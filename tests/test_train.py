@@ -405,6 +405,7 @@ def test_the_weight_average_follows_training_resumes_and_is_exported(smoke_cfg, 
     env = straight._env.base_env.real
     exported, manifest = load_agent(paths[1], env.observation_spec, env.action_spec)
     assert manifest["average_decay"] == 0.75 and "eval_average/trial4_door_open" in manifest
+    assert manifest["evaluated_at_episode"] == 2
     for key, value in exported.state_dict().items():
         assert torch.equal(value, averaged(straight)[key]), key
     with pytest.raises(ValueError, match=r"train.average_decay=1.5 must lie strictly between 0 and 1"):

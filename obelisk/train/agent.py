@@ -89,7 +89,7 @@ class AgentTrainer:
         decay = cfg.train.get("average_decay", 0.0)  # an average of the weights, evaluated beside them
         self.average = WeightAverage(self.agent, decay) if decay else None
         self.episode = 0
-        self.last_eval: dict = {}
+        self.last_eval, self.last_eval_episode = {}, None
         self._env, self._env_tasks = None, None
 
     def _init_weights(self, path: str, probe) -> None:
@@ -234,7 +234,7 @@ class AgentTrainer:
         metrics = evaluation_metrics(self.agent, "eval", **run)
         if self.average is not None:  # the same seed: the same draws for both
             metrics.update(evaluation_metrics(self.average.agent, "eval_average", **run))
-        self.last_eval = metrics
+        self.last_eval, self.last_eval_episode = metrics, self.episode
         return metrics
 
     # -- checkpoints -----------------------------------------------------------
@@ -283,7 +283,7 @@ class AgentTrainer:
         """Write the agent alone to ``path`` (and its weight average beside it, ``agent_average*.pt``)."""
         from obelisk.agent.checkpoint import save_agent
 
-        manifest = {**manifest, **self.last_eval}
+        manifest = {**manifest, **self.last_eval, "evaluated_at_episode": self.last_eval_episode}
         save_agent(path, self.agent, manifest)
         if self.average is None:
             return [path]
