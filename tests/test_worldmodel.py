@@ -132,7 +132,7 @@ def test_latent_temperature_sharpens_ps_draws_and_zero_takes_its_most_likely_lat
     sharp = torch.tensor([25.0, 9.0, 4.0]) / 38  # p ** 2, renormalised
     assert torch.allclose(shares(0.5), sharp, atol=0.03)
     assert shares(0.0).tolist() == [1.0, 0.0, 0.0]
-    with pytest.raises(ValueError, match="latent temperature -1.0 must be >= 0"):
+    with pytest.raises(ValueError, match=r"thinking.latent_temperature=-1.0 must be >= 0"):
         WorldModelEnv(tiny_model(), like=GridWorldEnv([test_task()]), latent_temperature=-1.0)
 
 

@@ -80,7 +80,8 @@ class WorldModelEnv(EnvBase):
         self.model = model.to(self.device).eval()
         self.max_steps, self.sample_bits = like.max_steps, sample_bits
         if not latent_temperature >= 0.0:
-            raise ValueError(f"latent temperature {latent_temperature} must be >= 0 (0: P's most likely latent)")
+            raise ValueError(f"thinking.latent_temperature={latent_temperature} must be >= 0 "
+                             "(1: the paper's sampling, 0: P's most likely latent)")
         self.latent_temperature = float(latent_temperature)
         start = like.initial_state() if default_start is None else default_start
         self.default_start = start.clone().to(self.device)
