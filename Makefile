@@ -19,8 +19,9 @@ $(VENV)/.installed: pyproject.toml
 run: venv
 	$(PY) run.py $(ARGS)
 
+# Two workers of one thread each: the suite takes about half the time on 2 cores (session 20).
 test: venv
-	OMP_NUM_THREADS=1 $(PY) -m pytest $(ARGS)
+	OMP_NUM_THREADS=1 $(PY) -m pytest -n 2 $(ARGS)
 
 evaluate: venv
 	$(PY) run.py stage=evaluate $(ARGS)
