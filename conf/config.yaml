@@ -30,6 +30,7 @@ eval:
   modes: null            # imaginations to compare side by side, e.g. [worldmodel, simulator, encoded]; null: thinking.mode
   task_file: null        # an ASCII map to evaluate instead of the test task
   pool_file: null        # or a training run's curriculum.json: evaluate on its pool's tasks
+  actions: sample        # sample (as in training) | mode: the policy's most likely action, a diagnostic
   agent_checkpoint: ${oc.env:OBELISK_AGENT_CKPT,checkpoints/cpu/agent.pt}
   worldmodel_checkpoint: ${oc.env:OBELISK_WM_CKPT,checkpoints/cpu/worldmodel.pt}
 

@@ -6,6 +6,7 @@ replay of ``ThinkingEnv`` when the imagination is not the simulator.
 """
 
 import torch
+from torchrl.envs.utils import ExplorationType
 
 from obelisk.env import GridWorldEnv
 from obelisk.outcomes import OUTCOMES, OutcomeRecorder
@@ -15,17 +16,27 @@ from obelisk.thinking import make_thinking_env
 from obelisk.train.rollout import SUMMARY_KEYS, play_episode
 
 
+# How the agent picks its actions: ``sample`` from its policy (as in training, the default) or
+# take its ``mode``, the most likely action (a diagnostic: how much of a miss is sampling noise).
+ACTIONS = {"sample": ExplorationType.RANDOM, "mode": ExplorationType.MODE}
+
+
 @torch.no_grad()
-def run_episode(agent, env, seed: int):
-    """One full episode of every env with the agent sampling its actions; the final step's data."""
+def run_episode(agent, env, seed: int, actions: str = "sample"):
+    """One full episode of every env, the agent's actions picked as ``actions`` says; the final
+    step's data."""
+    if actions not in ACTIONS:
+        raise ValueError(f"eval.actions={actions!r}: must be one of {sorted(ACTIONS)}")
     torch.manual_seed(seed)
     env.set_seed(seed)
-    episode = play_episode(agent.wrap_env(env), agent.policy, env.total_steps, keep=SUMMARY_KEYS)
+    episode = play_episode(agent.wrap_env(env), agent.policy, env.total_steps, keep=SUMMARY_KEYS,
+                           exploration=ACTIONS[actions])
     return episode["next"][:, -1]
 
 
 def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
-             task: Task | list[Task] | None = None, worldmodel=None, device="cpu") -> dict:
+             task: Task | list[Task] | None = None, worldmodel=None, device="cpu",
+             actions: str = "sample") -> dict:
     """Run ``n_envs`` copies of ``task`` (default: the test task, randomly flipped) once.
 
     ``task`` may be a list (a training pool): ``n_envs // len(task)`` copies of each.
@@ -55,13 +66,14 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
                             latent_temperature=thinking_cfg.get("latent_temperature", 1.0))
     has_door = bool(real.has_angel_door().all())
     recorder = env.recorder = OutcomeRecorder() if has_door else None
-    final = run_episode(agent, env, seed)
+    final = run_episode(agent, env, seed, actions)
     returns = final["trial_return"].double()
     gain = returns[:, -1] - returns[:, 0]
     return {
         "thinking": thinking_cfg["mode"] + ("+blank" if thinking_cfg.get("blank") else "")
         + ("+decoy" if decoy else "") + (f"+plan:{thinking_cfg['plan']}" if thinking_cfg.get("plan") else "")
-        + (f"+hide:{','.join(thinking_cfg['hide'])}" if thinking_cfg.get("hide") else ""),
+        + (f"+hide:{','.join(thinking_cfg['hide'])}" if thinking_cfg.get("hide") else "")
+        + ("+mode actions" if actions == "mode" else ""),
         "n_envs": real.batch_size[0],
         "trial_reward": [round(v, 4) for v in final["trial_return"].mean(0).tolist()],
         "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()]
@@ -229,7 +241,8 @@ def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu") -> dic
         if mode == "decoy":  # simulator thinking about another task of the pool
             thinking.update(mode="simulator", decoy=True)
         results.append(evaluate(agent, env_cfg, thinking, cfg.eval.n_envs, seed=int(cfg.seed),
-                                task=task, worldmodel=worldmodel, device=device))
+                                task=task, worldmodel=worldmodel, device=device,
+                                actions=cfg.eval.get("actions", "sample")))
     out = results[0] if len(results) == 1 else {"results": results}
     with open(os.path.join(cfg.run_dir, "results.json"), "w") as f:
         json.dump(out, f, indent=2)

@@ -135,6 +135,7 @@ class EvalConfig:
     modes: Optional[List[str]] = None  # imaginations to compare; None: [thinking.mode]
     task_file: Optional[str] = None
     pool_file: Optional[str] = None  # a training run's curriculum.json: evaluate on its tasks
+    actions: str = "sample"  # sample | mode (the policy's most likely action; a diagnostic)
     agent_checkpoint: str = MISSING
     worldmodel_checkpoint: str = MISSING
 
