@@ -198,3 +198,13 @@ def test_one_carried_block_seals_the_old_doorway_but_not_the_open_maps(name, sid
                 reached.add(nxt)
                 queue.append(nxt)
     assert any(n in reached for _, n in neighbours(door)) is not sealed
+
+
+def test_the_side_map_files_are_the_test_task_as_drawn_and_mirrored():
+    from pathlib import Path
+
+    from obelisk.tasks.task import load_task_file
+
+    folder = Path(__file__).parents[1] / "docs/tasks"
+    assert load_task_file(str(folder / "test_drawn.txt")).rows == test_task().rows
+    assert load_task_file(str(folder / "test_mirrored.txt")).rows == test_task().flip_lr().rows
