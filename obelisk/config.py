@@ -55,6 +55,7 @@ RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": 
 def _choices() -> dict:
     from obelisk.agent.mirror import MirrorDistillation
     from obelisk.curriculum import BASELINES
+    from obelisk.evaluate import ACTIONS
     from obelisk.planned import PLANS
     from obelisk.train.logging import BACKENDS  # torchrl: imported only when a run starts
 
@@ -63,7 +64,8 @@ def _choices() -> dict:
             "agent.loss.gradient": GRADIENTS, "curriculum.baseline": BASELINES,
             "agent.loss.mirror_teacher": MirrorDistillation.TEACHERS,
             "logger.backend": BACKENDS, "logger.mode": WANDB_MODES,
-            "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES), "thinking.plan": (None, *PLANS)}
+            "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES), "thinking.plan": (None, *PLANS),
+            "eval.actions": tuple(ACTIONS)}
 
 
 def _check_names(cfg: DictConfig) -> None:

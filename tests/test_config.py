@@ -65,6 +65,7 @@ BAD = [  # (overrides, what the one-line message must say)
                          "blank, encoded, none, simulator, worldmodel"),
     (["logger=kafka"], "Could not find 'logger/kafka'"),
     (["thinking.plan=dance"], "thinking.plan='dance' is unknown; choose one of None, angel_door"),
+    (["eval.actions=greedy"], "eval.actions='greedy' is unknown; choose one of sample, mode"),
     (["thinking=worldmodel", "thinking.plan=kill"], "thinking.plan=kill needs thinking.mode=simulator"),
     (["train.episodes=abc"], "train.episodes=abc: Value 'abc' of type 'str' could not be "
                              "converted to Integer"),
