@@ -163,6 +163,17 @@ def test_experiment_angel_room_wide_swaps_the_hideout_map_for_the_wide_ones():
     assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
 
 
+def test_experiment_angel_room_no_hideout_drops_the_hideout_map_only():
+    from obelisk.curriculum import TaskPool
+    from obelisk.tasks.library import ANGEL_ROOM_STARTING
+    cfg = _compose("run_dir=unused", "experiment=angel_room_no_hideout")
+    names = list(cfg.curriculum.starting_tasks)
+    assert set(ANGEL_ROOM_STARTING) - set(names) == {"free_the_angels_here"} and set(names) < set(ANGEL_ROOM_STARTING)
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(names) == 20
+    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
+    assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
+
+
 def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
     from obelisk.curriculum import TaskPool
     from obelisk.tasks.library import LOOKALIKE_STARTING
