@@ -59,7 +59,7 @@ worldmodel:
   checkpoint: worldmodel.pt
 curriculum:
   _target_: obelisk.curriculum.TaskPool
-  n_tasks: 21
+  n_tasks: 20
   replicas: 10
   pretrain_episodes: 1500
   generate_every: 10
@@ -69,7 +69,7 @@ curriculum:
   - angel
   - killer
   baseline: first_trial
-  keep_starting: 21
+  keep_starting: 20
   starting_tasks:
   - pick_and_drop
   - kill_zombies
@@ -79,7 +79,6 @@ curriculum:
   - cows_not_angels
   - angels_kill_zombies
   - avoid_zombies
-  - free_the_angels_here
   - dig_the_door_near
   - dig_the_door_zombies
   - dig_the_door_zombies_mirror
@@ -122,6 +121,7 @@ thinking:
   blank: false
   hide: []
   plan: null
+  latent_temperature: 1.0
 logger:
   backend: csv
   csv: true
@@ -130,19 +130,22 @@ logger:
 stage: train_agent
 seed: 0
 device: auto
-resume: true
+resume: false
 run_dir: ${hydra:runtime.output_dir}
 train:
-  episodes: 1200
+  episodes: 450
   eval_every: 150
   eval_envs: 1000
   checkpoint_every: 50
   log_every: 10
   init_agent: checkpoints/cpu/agent.pt
+  average_decay: 0.0
+  snapshot_every: 150
 eval:
   n_envs: 5000
   modes: null
   task_file: null
   pool_file: null
+  actions: sample
   agent_checkpoint: ${oc.env:OBELISK_AGENT_CKPT,checkpoints/cpu/agent.pt}
   worldmodel_checkpoint: ${oc.env:OBELISK_WM_CKPT,checkpoints/cpu/worldmodel.pt}
