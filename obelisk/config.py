@@ -58,6 +58,7 @@ def _choices() -> dict:
     from obelisk.evaluate import ACTIONS
     from obelisk.planned import PLANS
     from obelisk.train.logging import BACKENDS  # torchrl: imported only when a run starts
+    from obelisk.worldmodel.binarise import BINARISATIONS
 
     return {"stage": STAGES, "thinking.mode": THINKING_MODES,
             "thinking.train_mode": TRAIN_THINKING_MODES, "agent.loss.advantage": ADVANTAGES,
@@ -65,7 +66,7 @@ def _choices() -> dict:
             "agent.loss.mirror_teacher": MirrorDistillation.TEACHERS,
             "logger.backend": BACKENDS, "logger.mode": WANDB_MODES,
             "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES), "thinking.plan": (None, *PLANS),
-            "eval.actions": tuple(ACTIONS)}
+            "eval.actions": tuple(ACTIONS), "thinking.binarise": BINARISATIONS}
 
 
 def _check_names(cfg: DictConfig) -> None:

@@ -12,7 +12,7 @@ from obelisk.env import GridWorldEnv
 from obelisk.outcomes import OUTCOMES, OutcomeRecorder
 from obelisk.tasks import Task, test_task
 from obelisk.tasks.task import load_pool_file, load_task_file
-from obelisk.thinking import make_thinking_env
+from obelisk.thinking import make_thinking_env, worldmodel_options
 from obelisk.train.rollout import SUMMARY_KEYS, play_episode
 
 
@@ -63,7 +63,7 @@ def evaluate(agent, env_cfg: dict, thinking_cfg: dict, n_envs: int, seed: int,
                             thinking_cfg.get("blank", False), worldmodel,
                             decoy_shift=replicas if decoy else 0, plan=thinking_cfg.get("plan"),
                             hide=thinking_cfg.get("hide") or (),
-                            latent_temperature=thinking_cfg.get("latent_temperature", 1.0))
+                            worldmodel_options=worldmodel_options(thinking_cfg))
     has_door = bool(real.has_angel_door().all())
     recorder = env.recorder = OutcomeRecorder() if has_door else None
     final = run_episode(agent, env, seed, actions)

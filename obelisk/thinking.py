@@ -209,18 +209,25 @@ class ThinkingEnv(EnvBase):
 IMAGINATIONS = ("simulator", "worldmodel", "encoded", "none")
 
 
+def worldmodel_options(thinking_cfg) -> dict:
+    """``WorldModelEnv``'s options from a thinking config: P's temperature, the binarisation."""
+    return {"latent_temperature": thinking_cfg.get("latent_temperature", 1.0),
+            "binarise": thinking_cfg.get("binarise", "threshold")}
+
+
 def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trials: int = 3,
                       trial_steps: int = 30, rewards: dict | None = None,
                       blank: bool = False, worldmodel=None, decoy_shift: int = 0,
                       plan: str | None = None, hide: Sequence[str] = (),
-                      latent_temperature: float = 1.0) -> ThinkingEnv:
+                      worldmodel_options: dict | None = None) -> ThinkingEnv:
     """A ThinkingEnv over ``real`` whose imagination is named by ``mode`` (see ``IMAGINATIONS``).
 
     ``rewards`` overrides rewards inside a simulator imagination only (the causal
     experiment); ``worldmodel`` is what ``obelisk.worldmodel.load_worldmodel`` returns;
     ``plan`` makes the imagined trials follow a scripted plan (``obelisk.planned.PLANS``);
     ``hide`` names cells (``obelisk.env.cells.NAMES``) shown as empty while thinking;
-    ``latent_temperature`` is the world model's sampling temperature (``WorldModelEnv``).
+    ``worldmodel_options`` go to ``WorldModelEnv`` (``latent_temperature``, ``binarise``;
+    ``worldmodel_options(thinking_cfg)`` reads them from a thinking config).
     """
     unknown = [name for name in hide if name not in C.CODE_OF]
     if unknown:
@@ -242,7 +249,7 @@ def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trial
         imagination = simulator_like(real, seed=seed + 1, rewards=merged, plan=plan)
     elif mode == "worldmodel":
         from obelisk.worldmodel import WorldModelEnv
-        imagination = WorldModelEnv(worldmodel, real, seed=seed + 1, latent_temperature=latent_temperature)
+        imagination = WorldModelEnv(worldmodel, real, seed=seed + 1, **(worldmodel_options or {}))
     else:
         from obelisk.worldmodel import EncodedEnv
         imagination = EncodedEnv(simulator_like(real, seed=seed + 1), worldmodel)

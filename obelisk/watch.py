@@ -14,7 +14,7 @@ from torchrl.envs.utils import ExplorationType
 from obelisk.env import GridWorldEnv
 from obelisk.env import cells as C
 from obelisk.tasks.task import SYMBOL_OF
-from obelisk.thinking import make_thinking_env
+from obelisk.thinking import make_thinking_env, worldmodel_options
 from obelisk.train.rollout import SUMMARY_KEYS, play_episode
 
 
@@ -74,7 +74,7 @@ def watch(agent, env_cfg: dict, thinking_cfg: dict, task, seed: int, out_dir: st
     env = make_thinking_env(real, thinking_cfg["mode"], seed, thinking_cfg["n_thinking_trials"],
                             thinking_cfg["trial_steps"], thinking_cfg.get("rewards") or None,
                             thinking_cfg.get("blank", False), worldmodel,
-                            latent_temperature=thinking_cfg.get("latent_temperature", 1.0))
+                            worldmodel_options=worldmodel_options(thinking_cfg))
     torch.manual_seed(seed)
     env.set_seed(seed)
     rec = env.recorder = TrialRecorder()

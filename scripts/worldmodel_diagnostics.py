@@ -1,7 +1,7 @@
 """World-model diagnostics behind docs/results.md ("imagined mobs vanish").
 
     python scripts/worldmodel_diagnostics.py metrics checkpoints/cpu/worldmodel.pt
-    python scripts/worldmodel_diagnostics.py free-run checkpoints/cpu/worldmodel.pt [--sample-bits]
+    python scripts/worldmodel_diagnostics.py free-run checkpoints/cpu/worldmodel.pt [--binarise threshold|sample|counts]
     python scripts/worldmodel_diagnostics.py ed-probe --steps 1500 --gains 5,2,1 --hidden 256 --reward-weight 1
 
 ``metrics`` re-runs ``stage=train_worldmodel``'s held-out evaluation (same seeds, the shipped
@@ -29,6 +29,7 @@ from obelisk.tasks import test_task
 from obelisk.tasks.generate import random_tasks
 from obelisk.train.worldmodel import agent_episodes
 from obelisk.worldmodel import WorldModel, WorldModelEnv, evaluate_worldmodel, load_worldmodel
+from obelisk.worldmodel.binarise import BINARISATIONS
 from obelisk.worldmodel.train import mob_bits, train_autoencoder
 
 CONF = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "conf")
@@ -51,13 +52,13 @@ def _count(obs: torch.Tensor, code: int) -> float:
     return obs[..., (code - 1) * C.N_CELLS:code * C.N_CELLS].sum(-1).float().mean().item()
 
 
-def free_run(cfg, checkpoint: str, sample_bits: bool = False, temperature: float = 1.0) -> None:
+def free_run(cfg, checkpoint: str, binarise: str = "threshold", temperature: float = 1.0) -> None:
     model, _ = load_worldmodel(checkpoint, sizes=dict(cfg.worldmodel.sizes))
     training = random_tasks(100, torch.Generator().manual_seed(3), withheld=tuple(cfg.curriculum.withheld))
     print("tasks | step | simulator: zombies cows angels agent | world model: zombies cows angels agent")
     for name, tasks, replicas in (("test", [test_task()], 500), ("training", training, 5)):
         sim = GridWorldEnv(tasks, replicas=replicas, seed=1, max_steps=30)
-        imagined = WorldModelEnv(model, like=sim, seed=1, sample_bits=sample_bits,
+        imagined = WorldModelEnv(model, like=sim, seed=1, binarise=binarise,
                                  latent_temperature=temperature)
         torch.manual_seed(0)
         actions = torch.randint(0, 9, (30, sim.batch_size[0]))
@@ -103,8 +104,8 @@ def main() -> None:
     parser.add_argument("--hidden", type=int, default=256)
     parser.add_argument("--reward-weight", type=float, default=1.0)
     parser.add_argument("--threads", type=int, default=2)
-    parser.add_argument("--sample-bits", action="store_true",
-                        help="free-run: draw each predicted bit from D's output instead of thresholding")
+    parser.add_argument("--binarise", default="threshold", choices=BINARISATIONS,
+                        help="free-run: how D's output becomes the next observation (threshold: the paper)")
     parser.add_argument("--temperature", type=float, default=1.0,
                         help="free-run: P's sampling temperature (0: its most likely latent)")
     args = parser.parse_args()
@@ -113,7 +114,7 @@ def main() -> None:
     if args.what == "metrics":
         metrics(cfg, args.checkpoint)
     elif args.what == "free-run":
-        free_run(cfg, args.checkpoint, args.sample_bits, args.temperature)
+        free_run(cfg, args.checkpoint, args.binarise, args.temperature)
     else:
         ed_probe(cfg, args.steps, [float(g) for g in args.gains.split(",")], args.hidden, args.reward_weight)
 

@@ -108,12 +108,12 @@ def test_sampled_bits_follow_ds_probabilities_under_the_envs_seed():
         model.decoder.copy_gain.zero_()
     action = {"action": torch.nn.functional.one_hot(torch.zeros(200, dtype=torch.long), 9).bool()}
 
-    def step(seed, sample_bits=True):
-        env = WorldModelEnv(model, like=sim, seed=seed, sample_bits=sample_bits)
+    def step(seed, how="sample"):
+        env = WorldModelEnv(model, like=sim, seed=seed, binarise=how)
         env.reset()
         return env.step(TensorDict(action, batch_size=[200]))["next", "binary_obs"]
 
-    assert step(0, sample_bits=False).sum() == 0  # thresholded at 0.5: every bit off
+    assert step(0, how="threshold").sum() == 0  # thresholded at 0.5: every bit off
     bits = step(0)
     assert set(bits.unique().tolist()) == {0.0, 1.0}
     assert abs(bits.mean().item() - 0.25) < 0.01  # 163,200 draws

@@ -2,7 +2,7 @@
 
 Reset computes the true binary observation of the given initial state; each step samples
 a latent from P's categorical (with the env's own ``torch.Generator``), decodes it with D,
-binarises the observation at 0.5 and clamps the reward to [-10, 10]. The agent input (837)
+binarises the observation (at 0.5, the paper's, unless ``binarise`` says otherwise) and clamps the reward to [-10, 10]. The agent input (837)
 is filled by the simulator's own ``env_output``.
 
 TorchRL's ``ModelBasedEnvBase`` (and its ``WorldModelEnv``) does not fit: it forces
@@ -30,6 +30,7 @@ from obelisk.env import rules
 from obelisk.env.agent_input import env_output
 from obelisk.env.gridworld import INIT_STATE, GridWorldEnv
 from obelisk.env.rules import World
+from obelisk.worldmodel.binarise import BINARISATIONS, binarise
 from obelisk.worldmodel.nets import WorldModel
 
 DIGGABLE_PLANE = slice((C.DIGGABLE - 1) * C.N_CELLS, C.DIGGABLE * C.N_CELLS)
@@ -63,9 +64,9 @@ class WorldModelEnv(EnvBase):
         seed: seeds the env's ``torch.Generator`` (latent sampling).
         default_start: the start used by a reset without ``init_state`` (a ``initial_state()``
             TensorDict); defaults to ``like.initial_state()``.
-        sample_bits: draw each predicted bit with D's output as its probability, instead of
-            thresholding at 0.5 (keeps a hedged mob's expected count; session 16: it does not
-            keep the mobs, ``scripts/worldmodel_diagnostics.py free-run --sample-bits``).
+        binarise: how D's output becomes the next observation (``obelisk.worldmodel.binarise``):
+            ``threshold`` at 0.5 (the paper), ``sample`` each bit (session 16), or ``counts``
+            (each character plane keeps D's expected count of its cells; not in the paper).
         latent_temperature: P's logits are divided by it before the latent is drawn; 1 is the
             paper's sampling, 0 takes P's most likely latent (not in the paper; session 19).
     """
@@ -73,12 +74,15 @@ class WorldModelEnv(EnvBase):
     batch_locked = True
 
     def __init__(self, model: WorldModel, like: GridWorldEnv, seed: int = 0,
-                 default_start: TensorDictBase | None = None, sample_bits: bool = False,
+                 default_start: TensorDictBase | None = None, binarise: str = "threshold",
                  latent_temperature: float = 1.0):
         super().__init__(device=like.device, batch_size=like.batch_size)
         copy_specs(self, like)
         self.model = model.to(self.device).eval()
-        self.max_steps, self.sample_bits = like.max_steps, sample_bits
+        if binarise not in BINARISATIONS:
+            raise ValueError(f"thinking.binarise={binarise!r} is unknown; "
+                             f"choose one of {', '.join(BINARISATIONS)}")
+        self.max_steps, self.binarise = like.max_steps, binarise
         if not latent_temperature >= 0.0:
             raise ValueError(f"thinking.latent_temperature={latent_temperature} must be >= 0 "
                              "(1: the paper's sampling, 0: P's most likely latent)")
@@ -143,7 +147,7 @@ class WorldModelEnv(EnvBase):
         one_hot = self.model.one_hot(action)
         logits, self._state = self.model.predictor(self._obs[:, None], one_hot[:, None], self._state)
         index = self._draw_latent(logits[:, 0].float())
-        self._obs, reward = self.model.decode_index(self._obs, action, index,
-                                                    self.rng if self.sample_bits else None)
+        logits, reward = self.model.decode_logits(self._obs, action, index)
+        self._obs = binarise(self.binarise, self._obs, logits, self.rng)
         self._t = self._t + 1
         return env_output(self._obs, reward, action, self._t, self.max_steps)

@@ -185,13 +185,12 @@ class WorldModel(nn.Module):
         return bits_to_index(self.encoder(obs, self.one_hot(action), reward, next_obs))
 
     @torch.no_grad()
-    def decode_index(self, obs, action, index, generator: torch.Generator | None = None):
-        """D(s, a, bits(index)) -> (obs binarised at 0.5, reward clamped to [-10, 10]).
+    def decode_logits(self, obs, action, index):
+        """D(s, a, bits(index)) -> (next-observation logits, reward clamped to [-10, 10])."""
+        obs_logits, reward = self.decoder(obs, self.one_hot(action), index_to_bits(index, self.latent_bits))
+        return obs_logits, reward.clamp(-10.0, 10.0)
 
-        With a ``generator``, each bit is drawn instead, with D's output as its probability.
-        """
-        obs_logits, reward = self.decoder(obs, self.one_hot(action),
-                                          index_to_bits(index, self.latent_bits))
-        if generator is not None:
-            return torch.bernoulli(torch.sigmoid(obs_logits), generator=generator), reward.clamp(-10.0, 10.0)
-        return (obs_logits > 0).float(), reward.clamp(-10.0, 10.0)
+    def decode_index(self, obs, action, index):
+        """D(s, a, bits(index)) -> (obs binarised at 0.5, reward clamped to [-10, 10])."""
+        obs_logits, reward = self.decode_logits(obs, action, index)
+        return (obs_logits > 0).float(), reward
