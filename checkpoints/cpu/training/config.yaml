@@ -122,6 +122,7 @@ thinking:
   hide: []
   plan: null
   latent_temperature: 1.0
+  binarise: threshold
 logger:
   backend: csv
   csv: true
@@ -130,15 +131,15 @@ logger:
 stage: train_agent
 seed: 0
 device: auto
-resume: false
+resume: true
 run_dir: ${hydra:runtime.output_dir}
 train:
-  episodes: 450
+  episodes: 600
   eval_every: 150
   eval_envs: 1000
   checkpoint_every: 50
   log_every: 10
-  init_agent: checkpoints/cpu/agent.pt
+  init_agent: /work/runs/s17_agent.pt
   average_decay: 0.0
   snapshot_every: 150
 eval:
