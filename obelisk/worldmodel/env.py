@@ -2,8 +2,9 @@
 
 Reset computes the true binary observation of the given initial state; each step samples
 a latent from P's categorical (with the env's own ``torch.Generator``), decodes it with D,
-binarises the observation (at 0.5, the paper's, unless ``binarise`` says otherwise) and clamps the reward to [-10, 10]. The agent input (837)
-is filled by the simulator's own ``env_output``.
+binarises the observation (at 0.5, the paper's, unless ``binarise`` says otherwise) and
+clamps the reward to [-10, 10]. The agent input (837) is filled by the simulator's own
+``env_output``.
 
 TorchRL's ``ModelBasedEnvBase`` (and its ``WorldModelEnv``) does not fit: it forces
 ``batch_locked=False``, carries all state through the tensordict (so P's LSTM state and the
@@ -66,7 +67,7 @@ class WorldModelEnv(EnvBase):
             TensorDict); defaults to ``like.initial_state()``.
         binarise: how D's output becomes the next observation (``obelisk.worldmodel.binarise``):
             ``threshold`` at 0.5 (the paper), ``sample`` each bit (session 16), or ``counts``
-            (each character plane keeps D's expected count of its cells; not in the paper).
+            (each character plane keeps its number of cells; not in the paper, session 21).
         latent_temperature: P's logits are divided by it before the latent is drawn; 1 is the
             paper's sampling, 0 takes P's most likely latent (not in the paper; session 19).
     """
