@@ -66,7 +66,7 @@ BAD = [  # (overrides, what the one-line message must say)
     (["logger=kafka"], "Could not find 'logger/kafka'"),
     (["thinking.plan=dance"], "thinking.plan='dance' is unknown; choose one of None, angel_door"),
     (["eval.actions=greedy"], "eval.actions='greedy' is unknown; choose one of sample, mode"),
-    (["thinking.binarise=round"], "thinking.binarise='round' is unknown; choose one of threshold, sample, counts"),
+    (["thinking.binarise=round"], "thinking.binarise='round' is unknown; choose one of threshold, sample, counts, moves"),
     (["thinking=worldmodel", "thinking.plan=kill"], "thinking.plan=kill needs thinking.mode=simulator"),
     (["train.episodes=abc"], "train.episodes=abc: Value 'abc' of type 'str' could not be "
                              "converted to Integer"),
