@@ -66,7 +66,8 @@ def _choices() -> dict:
             "agent.loss.mirror_teacher": MirrorDistillation.TEACHERS,
             "logger.backend": BACKENDS, "logger.mode": WANDB_MODES,
             "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES), "thinking.plan": (None, *PLANS),
-            "eval.actions": tuple(ACTIONS), "thinking.binarise": BINARISATIONS}
+            "eval.actions": tuple(ACTIONS), "thinking.binarise": BINARISATIONS,
+            "worldmodel.sizes.decoder_kernel": (0, 1, 3, 5)}  # odd: the padding keeps 9x9
 
 
 def _check_names(cfg: DictConfig) -> None:

@@ -146,6 +146,7 @@ class WorldModelSizes:
     hidden_autoencoder: int = MISSING
     hidden_predictor: int = MISSING
     latent_bits: int = MISSING
+    decoder_kernel: int = 0  # D's local convolution over s_t's planes (0: none, the paper; nets.py)
 
 
 @dataclass

@@ -14,6 +14,7 @@ from obelisk.worldmodel import (EncodedEnv, WorldModel, WorldModelEnv, bits_to_i
                                 collect_transitions, evaluate_worldmodel, index_to_bits,
                                 load_worldmodel, save_worldmodel, train_autoencoder)
 from obelisk.worldmodel.data import check_no_withheld
+from obelisk.worldmodel.train import mob_steps
 
 WITHHELD = ("zombie", "angel", "killer")
 SMALL_MAP = """\
@@ -292,3 +293,38 @@ def test_the_free_run_diagnostic_counts_the_simulators_mobs_exactly():
     assert first[1:4] == [1.0, 8.0, 1.0] and 3.5 <= first[0] <= 4.0
     sims = [[float(v) for v in r[2:6]] for r in rows[:5]]
     assert all(later[0] <= earlier[0] for earlier, later in zip(sims, sims[1:]))  # zombies only die
+
+
+def test_the_decoders_local_kernel_starts_at_zero_and_trains():
+    torch.manual_seed(0)
+    plain, local = (WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=4, decoder_kernel=k)
+                    for k in (0, 3))
+    local.load_state_dict(plain.state_dict(), strict=False)  # all but the convolution
+    s, a, latent = (torch.rand(6, C.BINARY_SIZE) < 0.1).float(), torch.eye(9)[:6], torch.zeros(6, 4)
+    assert torch.equal(local.decoder(s, a, latent)[0], plain.decoder(s, a, latent)[0])
+    env = GridWorldEnv([Task.from_ascii(SMALL_MAP)], replicas=32, max_steps=10, seed=0)
+    data = collect_transitions(env, None, 64, withheld=WITHHELD)
+    train_autoencoder(local, data, steps=200, lr=3e-3, batch_size=64)
+    after = evaluate_worldmodel(local, data)
+    assert local.decoder.local.weight.abs().max() > 0.01  # the loss reaches the kernel
+    assert after["bit_error_rate"] < 0.85 * after["baseline_copy_bit_error_rate"]
+    assert after["mob_step_mass"] > 0.05  # some weight next to the mobs (about 0.83 of them move)
+
+
+def test_mob_steps_counts_moves_and_ds_mass_next_to_each_mob():
+    s, s_next, probs = torch.zeros(1, C.BINARY_SIZE), torch.zeros(1, C.BINARY_SIZE), torch.zeros(1, C.BINARY_SIZE)
+    zombie = slice((C.ZOMBIE - 1) * C.N_CELLS, C.ZOMBIE * C.N_CELLS)
+    s[0, zombie.start + 40] = s_next[0, zombie.start + 41] = 1.0  # one zombie steps right
+    probs[0, zombie.start + 41], probs[0, zombie.start + 31], probs[0, zombie.start + 40] = 0.5, 0.25, 0.9
+    assert mob_steps(s, s_next, probs) == (1.0, 0.75)  # its own cell's 0.9 is not a step
+
+
+def test_a_checkpoint_from_before_the_kernel_loads_without_one_and_refuses_a_config_with_one(tmp_path):
+    model, path = tiny_model(), tmp_path / "old.pt"
+    save_worldmodel(str(path), model)
+    payload = torch.load(path, weights_only=True)
+    del payload["sizes"]["decoder_kernel"]  # as written before session 22
+    torch.save(payload, path)
+    assert load_worldmodel(str(path), sizes={"decoder_kernel": 0})[0].decoder.local is None
+    with pytest.raises(ValueError, match="decoder_kernel=0 in the file but 3 in the config"):
+        load_worldmodel(str(path), sizes={"decoder_kernel": 3})

@@ -4,6 +4,7 @@ sizes:                      # WorldModel(**sizes); checked against a loaded chec
   hidden_autoencoder: 800   # E and D: two residual blocks each
   hidden_predictor: 500     # P: two residual blocks and the LSTM
   latent_bits: 12           # 2**12 = 4096 latents
+  decoder_kernel: 0         # not in the paper: D's local convolution over s_t's planes (0: none; nets.py)
 autoencoder:                # E and D, trained first (train_autoencoder)
   steps: 50000
   lr: 1.0e-3

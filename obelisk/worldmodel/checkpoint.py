@@ -51,7 +51,7 @@ def load_worldmodel(path: str, sizes: Mapping | None = None,
                          f"(truncated or corrupt: {_one_line(error)})") from None
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise ValueError(f"{path}: not a world-model checkpoint (expected format {FORMAT})")
-    stored = payload["sizes"]
+    stored = {"decoder_kernel": 0, **payload["sizes"]}  # files from before session 22 have none
     wrong = {k: (stored.get(k), v) for k, v in (sizes or {}).items() if stored.get(k) != v}
     if wrong:
         detail = ", ".join(f"{k}={got} in the file but {want} in the config"

@@ -21,6 +21,13 @@ for copying s_t.
    learnt to copy the bits that are rarely 1 (a rare task's walls): bit error 0.0205
    against 0.0076 for copying s_t; from 5, 0.0068.
 
+One more, off by default (``decoder_kernel`` = 0; session 22): a ``decoder_kernel`` x
+``decoder_kernel`` convolution over s_t's ten cell planes, also added to D's logits and
+starting at zero. Mobs move one cell at a time, by the same rule everywhere on the grid;
+the per-bit gain and the MLP never learnt it (on the test task and on training tasks
+alike, the shipped D gives a zombie's four neighbour cells p < 0.01, against the
+simulator's 0.9 chance that it moves), and a convolution shares one rule across cells.
+
 Observations are the 816-value ``binary_obs`` of ``obelisk.env.cells``; actions are one-hot
 over 9. Bit order of a latent index: unit ``k`` of l has weight ``2**k`` (unit 0 is the least
 significant bit).
@@ -111,7 +118,7 @@ class Decoder(nn.Module):
     """D(s_t, a_t, l) -> (next binary obs logits ``[B, obs_size]``, reward ``[B]``)."""
 
     def __init__(self, obs_size: int = C.BINARY_SIZE, n_actions: int = C.N_ACTIONS,
-                 hidden: int = 800, latent_bits: int = 12):
+                 hidden: int = 800, latent_bits: int = 12, kernel: int = 0):
         super().__init__()
         self.obs_size = obs_size
         self.body = residual_stack(obs_size + n_actions + latent_bits, hidden)
@@ -119,10 +126,19 @@ class Decoder(nn.Module):
         # Per-bit gain of s_t straight into the logits: most bits persist, so the blocks
         # need only model the change (and a small hidden size need not carry 816 bits).
         self.copy_gain = nn.Parameter(torch.full((obs_size,), COPY_GAIN_INIT))
+        self.local = None
+        if kernel:  # one local rule for every cell (see top); zero: D starts as before
+            self.local = nn.Conv2d(C.N_PLANES, C.N_PLANES, kernel, padding=kernel // 2)
+            nn.init.zeros_(self.local.weight), nn.init.zeros_(self.local.bias)
 
     def forward(self, obs, action, latent):
         out = self.head(self.body(torch.cat([obs, action, latent], dim=-1)))
         obs_logits = out[..., :self.obs_size] + self.copy_gain * (2 * obs - 1)
+        if self.local is not None:
+            n, lead = C.N_PLANES * C.N_CELLS, obs.shape[:-1]
+            planes = obs[..., :n].reshape(-1, C.N_PLANES, C.SIZE, C.SIZE)
+            local = self.local(planes).reshape(*lead, n)
+            obs_logits = torch.cat([obs_logits[..., :n] + local, obs_logits[..., n:]], dim=-1)
         return obs_logits, out[..., self.obs_size]
 
 
@@ -151,13 +167,14 @@ class WorldModel(nn.Module):
 
     def __init__(self, hidden_autoencoder: int = 800, hidden_predictor: int = 500,
                  latent_bits: int = 12, obs_size: int = C.BINARY_SIZE,
-                 n_actions: int = C.N_ACTIONS):
+                 n_actions: int = C.N_ACTIONS, decoder_kernel: int = 0):
         super().__init__()
         self.sizes = dict(hidden_autoencoder=hidden_autoencoder, hidden_predictor=hidden_predictor,
-                          latent_bits=latent_bits, obs_size=obs_size, n_actions=n_actions)
+                          latent_bits=latent_bits, obs_size=obs_size, n_actions=n_actions,
+                          decoder_kernel=decoder_kernel)
         shape = dict(obs_size=obs_size, n_actions=n_actions, latent_bits=latent_bits)
         self.encoder = TransitionEncoder(hidden=hidden_autoencoder, **shape)
-        self.decoder = Decoder(hidden=hidden_autoencoder, **shape)
+        self.decoder = Decoder(hidden=hidden_autoencoder, kernel=decoder_kernel, **shape)
         self.predictor = NextLatentPredictor(hidden=hidden_predictor, **shape)
 
     @property

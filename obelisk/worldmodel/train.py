@@ -27,6 +27,7 @@ from torch.nn import functional as F
 from tqdm import tqdm
 
 from obelisk.env import cells as C
+from obelisk.worldmodel.binarise import grid, neighbour_weights, plane
 from obelisk.worldmodel.data import TrialData
 from obelisk.worldmodel.nets import WorldModel, bits_to_index
 
@@ -131,6 +132,16 @@ def mob_bits(obs: torch.Tensor) -> float:
     return sum(obs[..., (code - 1) * C.N_CELLS:code * C.N_CELLS].sum().item() for code in C.MOBS)
 
 
+def mob_steps(obs: torch.Tensor, next_obs: torch.Tensor, next_probs: torch.Tensor) -> tuple[float, float]:
+    """(cells a mob newly holds in ``next_obs``, D's ``next_probs`` on the four cells next to each mob), in all."""
+    moved = mass = 0.0
+    for code in C.MOBS:
+        was, now = obs[..., plane(code)], next_obs[..., plane(code)]
+        moved += (now * (1 - was)).sum().item()
+        mass += (neighbour_weights(next_probs[..., plane(code)])[..., 1:, :, :].sum(-3) * grid(was)).sum().item()
+    return moved, mass
+
+
 @torch.no_grad()
 def _chunk_sums(model: WorldModel, obs, action, reward) -> dict:
     """Sums over one chunk of whole trials of every quantity ``evaluate_worldmodel`` averages."""
@@ -141,7 +152,9 @@ def _chunk_sums(model: WorldModel, obs, action, reward) -> dict:
     logits, _ = model.predictor(s, model.one_hot(action))
     top1 = logits.argmax(-1)
     predicted_obs, _ = model.decode_index(s, action, top1)
-    return {"bit_errors": wrong.sum().item(), "exact": (~wrong.any(-1)).sum().item(),
+    moved, step_mass = mob_steps(s, s_next, torch.sigmoid(obs_logits))
+    return {"mobs_before": mob_bits(s), "mobs_moved": moved, "mob_step_mass": step_mass,
+            "bit_errors": wrong.sum().item(), "exact": (~wrong.any(-1)).sum().item(),
             "mobs_true": mob_bits(s_next), "mobs_decoded": mob_bits((obs_logits > 0).float()),
             "mobs_predicted": mob_bits(predicted_obs),
             "reward_abs": (reward_hat.clamp(-10.0, 10.0) - reward).abs().sum().item(),
@@ -163,6 +176,9 @@ def evaluate_worldmodel(model: WorldModel, data: TrialData, chunk_trials: int = 
     latents E gives the data. mobs_kept, predicted_mobs_kept: mob bits (zombies, cows, angels)
     in D's binarised output, with E's latent or P's most likely one, over those in the truth
     (mobs die only by a killer or an angel: well below 1 means imagined mobs vanish).
+    mobs_moved: the share of mobs that step to another cell, in the truth; mob_step_mass: D's
+    probability (E's latent) summed over the four cells next to a mob, per mob: near
+    mobs_moved if D knows how mobs move, near 0 if it only copies them (session 22).
     """
     was_training = model.training
     model.eval()
@@ -184,4 +200,6 @@ def evaluate_worldmodel(model: WorldModel, data: TrialData, chunk_trials: int = 
             "predicted_bit_error_rate": totals["predicted_bit_errors"] / (n * bits),
             "latents_used": int(torch.unique(torch.cat(latents)).numel()),
             "mobs_kept": totals["mobs_decoded"] / max(totals["mobs_true"], 1.0),
-            "predicted_mobs_kept": totals["mobs_predicted"] / max(totals["mobs_true"], 1.0)}
+            "predicted_mobs_kept": totals["mobs_predicted"] / max(totals["mobs_true"], 1.0),
+            "mobs_moved": totals["mobs_moved"] / max(totals["mobs_before"], 1.0),
+            "mob_step_mass": totals["mob_step_mass"] / max(totals["mobs_before"], 1.0)}
