@@ -59,6 +59,7 @@ def _choices() -> dict:
     from obelisk.planned import PLANS
     from obelisk.train.logging import BACKENDS  # torchrl: imported only when a run starts
     from obelisk.worldmodel.binarise import BINARISATIONS
+    from obelisk.worldmodel.train import OBS_LOSSES
 
     return {"stage": STAGES, "thinking.mode": THINKING_MODES,
             "thinking.train_mode": TRAIN_THINKING_MODES, "agent.loss.advantage": ADVANTAGES,
@@ -67,7 +68,7 @@ def _choices() -> dict:
             "logger.backend": BACKENDS, "logger.mode": WANDB_MODES,
             "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES), "thinking.plan": (None, *PLANS),
             "eval.actions": tuple(ACTIONS), "thinking.binarise": BINARISATIONS,
-            "worldmodel.sizes.decoder_kernel": (0, 1, 3, 5)}  # odd: the padding keeps 9x9
+            "worldmodel.sizes.decoder_kernel": (0, 1, 3, 5), "worldmodel.autoencoder.obs_loss": OBS_LOSSES}  # odd: the padding keeps 9x9
 
 
 def _check_names(cfg: DictConfig) -> None:

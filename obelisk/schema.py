@@ -155,6 +155,7 @@ class AutoencoderConfig:
     lr: float = MISSING
     batch_size: int = MISSING
     reward_weight: float = MISSING
+    obs_loss: str = "mse"  # the bits' loss: mse (the paper) or bce (obelisk.worldmodel.train)
 
 
 @dataclass

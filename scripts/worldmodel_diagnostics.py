@@ -2,7 +2,7 @@
 
     python scripts/worldmodel_diagnostics.py metrics checkpoints/cpu/worldmodel.pt
     python scripts/worldmodel_diagnostics.py free-run checkpoints/cpu/worldmodel.pt [--binarise threshold|sample|counts|moves]
-    python scripts/worldmodel_diagnostics.py ed-probe --steps 1500 --gains 5,2,1 --hidden 256 --reward-weight 1 [--kernel 3]
+    python scripts/worldmodel_diagnostics.py ed-probe --steps 1500 --gains 5,2,1 --hidden 256 --reward-weight 1 [--kernel 3] [--obs-loss bce]
 
 ``metrics`` re-runs ``stage=train_worldmodel``'s held-out evaluation (same seeds, the shipped
 agent's episodes). ``free-run`` counts the mobs of the world model and the simulator over a
@@ -74,7 +74,8 @@ def free_run(cfg, checkpoint: str, binarise: str = "threshold", temperature: flo
                 print(name, t + 1, *counts)
 
 
-def ed_probe(cfg, steps: int, gains: list[float], hidden: int, reward_weight: float, kernel: int = 0) -> None:
+def ed_probe(cfg, steps: int, gains: list[float], hidden: int, reward_weight: float, kernel: int = 0,
+             obs_loss: str = "mse") -> None:
     agent, _ = load_models(cfg, need_worldmodel=False)
     train, held = agent_episodes(agent, cfg, 500, seed=101), agent_episodes(agent, cfg, 100, seed=202)
     flat = torch.arange(held.n_transitions)
@@ -84,14 +85,14 @@ def ed_probe(cfg, steps: int, gains: list[float], hidden: int, reward_weight: fl
         torch.manual_seed(0)
         model = WorldModel(**dict(cfg.worldmodel.sizes, hidden_autoencoder=hidden, decoder_kernel=kernel))
         start = time.time()
-        train_autoencoder(model, train, steps, 1e-3, 256, reward_weight=reward_weight, seed=0)
+        train_autoencoder(model, train, steps, 1e-3, 256, reward_weight=reward_weight, seed=0, obs_loss=obs_loss)
         with torch.no_grad():
             logits = torch.cat([model.decode_logits(s[k:k + 4096], a[k:k + 4096], model.latent_index(
                 s[k:k + 4096], a[k:k + 4096], r[k:k + 4096], s_next[k:k + 4096]))[0]
                 for k in range(0, len(s), 4096)])
         decoded, (moved, mass) = (logits > 0).float(), mob_steps(s, s_next, torch.sigmoid(logits))
         wrong = (decoded != s_next).float()
-        print(f"gain {gain} hidden {hidden} reward weight {reward_weight:g}: {steps} steps in {time.time() - start:.0f} s, bit error "
+        print(f"gain {gain} hidden {hidden} kernel {kernel} {obs_loss} reward weight {reward_weight:g}: {steps} steps in {time.time() - start:.0f} s, bit error "
               f"{wrong.mean():.5f} (copying {(s != s_next).float().mean():.5f}), exact "
               f"{(wrong.sum(-1) == 0).float().mean():.3f}, mobs kept {mob_bits(decoded) / mob_bits(s_next):.3f}, "
               f"mobs moved {moved / mob_bits(s):.3f}, D's mass next to a mob {mass / mob_bits(s):.3f}")
@@ -106,6 +107,7 @@ def main() -> None:
     parser.add_argument("--hidden", type=int, default=256)
     parser.add_argument("--reward-weight", type=float, default=1.0)
     parser.add_argument("--kernel", type=int, default=0, help="ed-probe: D's local convolution (0: none)")
+    parser.add_argument("--obs-loss", default="mse", choices=["mse", "bce"], help="ed-probe: the bits' loss")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--binarise", default="threshold", choices=BINARISATIONS,
                         help="free-run: how D's output becomes the next observation (threshold: the paper)")
@@ -119,7 +121,8 @@ def main() -> None:
     elif args.what == "free-run":
         free_run(cfg, args.checkpoint, args.binarise, args.temperature)
     else:
-        ed_probe(cfg, args.steps, [float(g) for g in args.gains.split(",")], args.hidden, args.reward_weight, args.kernel)
+        ed_probe(cfg, args.steps, [float(g) for g in args.gains.split(",")], args.hidden, args.reward_weight, args.kernel,
+                 args.obs_loss)
 
 
 if __name__ == "__main__":

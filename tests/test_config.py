@@ -67,6 +67,8 @@ BAD = [  # (overrides, what the one-line message must say)
     (["thinking.plan=dance"], "thinking.plan='dance' is unknown; choose one of None, angel_door"),
     (["eval.actions=greedy"], "eval.actions='greedy' is unknown; choose one of sample, mode"),
     (["thinking.binarise=round"], "thinking.binarise='round' is unknown; choose one of threshold, sample, counts, moves"),
+    (["worldmodel.autoencoder.obs_loss=l1"], "worldmodel.autoencoder.obs_loss='l1' is unknown; choose one of mse, bce"),
+    (["worldmodel.sizes.decoder_kernel=2"], "worldmodel.sizes.decoder_kernel=2 is unknown; choose one of 0, 1, 3, 5"),
     (["thinking=worldmodel", "thinking.plan=kill"], "thinking.plan=kill needs thinking.mode=simulator"),
     (["train.episodes=abc"], "train.episodes=abc: Value 'abc' of type 'str' could not be "
                              "converted to Integer"),

@@ -14,7 +14,7 @@ from obelisk.worldmodel import (EncodedEnv, WorldModel, WorldModelEnv, bits_to_i
                                 collect_transitions, evaluate_worldmodel, index_to_bits,
                                 load_worldmodel, save_worldmodel, train_autoencoder)
 from obelisk.worldmodel.data import check_no_withheld
-from obelisk.worldmodel.train import mob_steps
+from obelisk.worldmodel.train import autoencoder_loss, mob_steps
 
 WITHHELD = ("zombie", "angel", "killer")
 SMALL_MAP = """\
@@ -328,3 +328,17 @@ def test_a_checkpoint_from_before_the_kernel_loads_without_one_and_refuses_a_con
     assert load_worldmodel(str(path), sizes={"decoder_kernel": 0})[0].decoder.local is None
     with pytest.raises(ValueError, match="decoder_kernel=0 in the file but 3 in the config"):
         load_worldmodel(str(path), sizes={"decoder_kernel": 3})
+
+
+def test_bce_gives_a_bit_d_puts_near_zero_the_gradient_mse_denies_it():
+    model = tiny_model()
+    s, a = torch.zeros(8, C.BINARY_SIZE), torch.zeros(8, dtype=torch.long)
+    s_next = s.clone()
+    s_next[:, 40] = 1.0  # a bit D's copy gain puts at sigmoid(-5) when it starts
+    grads = {}
+    for how in ("mse", "bce"):
+        model.zero_grad()
+        loss, parts = autoencoder_loss(model, s, a, torch.zeros(8), s_next, obs_loss=how)
+        loss.backward()
+        grads[how] = model.decoder.head.bias.grad[40].abs().item()
+    assert grads["bce"] > 50 * grads["mse"]

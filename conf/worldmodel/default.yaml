@@ -10,6 +10,7 @@ autoencoder:                # E and D, trained first (train_autoencoder)
   lr: 1.0e-3
   batch_size: 512           # transitions
   reward_weight: 1.0        # loss = obs MSE + reward_weight * reward MSE ("MSE on both")
+  obs_loss: mse             # mse (the paper) | bce: the bits' cross-entropy instead (not in the paper)
 predictor:                  # P, trained next on E's latents (train_predictor)
   steps: 30000
   lr: 5.0e-4

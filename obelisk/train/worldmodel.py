@@ -66,7 +66,7 @@ def train_worldmodel(cfg, agent, logger, run_dir: str) -> tuple[WorldModel, dict
     model = WorldModel(**wm.sizes)
     ae, pr, data = wm.autoencoder, wm.predictor, wm.data
     train_autoencoder(model, agent_episodes(agent, cfg, data.autoencoder_episodes, seed + 11),
-                      ae.steps, ae.lr, ae.batch_size, reward_weight=ae.reward_weight, seed=seed,
+                      ae.steps, ae.lr, ae.batch_size, reward_weight=ae.reward_weight, seed=seed, obs_loss=ae.obs_loss,
                       log_every=max(1, ae.steps // 20), log=_logged(logger, "worldmodel/ae"),
                       progress=progress_bar)
     train_predictor(model, agent_episodes(agent, cfg, data.predictor_episodes, seed + 12),

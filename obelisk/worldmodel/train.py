@@ -3,7 +3,9 @@
 Losses (paper, appendix "World model"): E/D minimise the mean squared error of
 ``sigmoid(obs logits)`` against the true next binary obs (mean over bits) plus
 ``reward_weight`` times the reward's squared error (default 1: "MSE on both", each its own
-mean). P minimises the cross-entropy of its logits against the integer latent E gives the
+mean). ``obs_loss="bce"`` (not in the paper; session 22) puts the bits' binary cross-entropy
+in place of their squared error: under MSE a bit D puts near 0 (a cell next to a mob, on
+which D's copy gain starts at sigmoid(-5)) gets almost no gradient. P minimises the cross-entropy of its logits against the integer latent E gives the
 true transition (``bits_to_index``), over whole trials with its LSTM state zeroed at each
 trial start. E is frozen while P trains.
 
@@ -44,19 +46,23 @@ def _steps(steps: int, progress, desc: str):
                                                                   unit="step")
 
 
-def autoencoder_loss(model: WorldModel, obs, action, reward, next_obs, reward_weight: float = 1.0):
-    """``(loss, {"obs_mse", "reward_mse"})`` of D(s, a, E(s, a, r, s')) on a batch."""
+OBS_LOSSES = ("mse", "bce")
+
+
+def autoencoder_loss(model: WorldModel, obs, action, reward, next_obs, reward_weight: float = 1.0,
+                     obs_loss: str = "mse"):
+    """``(loss, {"obs_mse", "reward_mse"})`` of D(s, a, E(s, a, r, s')) on a batch (see top)."""
     obs_logits, reward_hat, _ = model.autoencode(obs, action, reward, next_obs)
     obs_mse = F.mse_loss(torch.sigmoid(obs_logits), next_obs)
+    fit = obs_mse if obs_loss == "mse" else F.binary_cross_entropy_with_logits(obs_logits, next_obs)
     reward_mse = F.mse_loss(reward_hat, reward)
-    return obs_mse + reward_weight * reward_mse, {"obs_mse": obs_mse.item(),
-                                                  "reward_mse": reward_mse.item()}
+    return fit + reward_weight * reward_mse, {"obs_mse": obs_mse.item(), "reward_mse": reward_mse.item()}
 
 
 def train_autoencoder(model: WorldModel, data: TrialData, steps: int, lr: float, batch_size: int,
                       reward_weight: float = 1.0, seed: int = 0, log_every: int = 0,
-                      log: LogFn | None = None, progress: Callable[..., tqdm] | None = None
-                      ) -> list[dict]:
+                      log: LogFn | None = None, progress: Callable[..., tqdm] | None = None,
+                      obs_loss: str = "mse") -> list[dict]:
     """Adam on E and D over uniformly drawn transitions. Returns the logged losses.
 
     ``progress``: a tqdm-like factory (``obelisk.train.logging.progress_bar``) to show the steps.
@@ -70,7 +76,7 @@ def train_autoencoder(model: WorldModel, data: TrialData, steps: int, lr: float,
     for step in _steps(steps, progress, "world model E/D"):
         flat = torch.randint(data.n_transitions, (batch_size,), generator=generator)
         batch = data.transitions(flat // steps_per_trial, flat % steps_per_trial, device)
-        loss, parts = autoencoder_loss(model, *batch, reward_weight=reward_weight)
+        loss, parts = autoencoder_loss(model, *batch, reward_weight=reward_weight, obs_loss=obs_loss)
         optimiser.zero_grad(set_to_none=True)
         loss.backward()
         optimiser.step()
