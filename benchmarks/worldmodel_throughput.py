@@ -5,6 +5,8 @@
 Both envs are stepped through ``EnvBase.step`` with the same random one-hot actions;
 the world model has the configured sizes (``small``: the cpu preset's 256/256,
 ``default``: the paper's 800/500) and random weights, which cost the same as trained ones.
+It is timed with each binarisation of D's output that costs differently: ``threshold`` (the
+paper) and ``moves`` (the configs' default since session 22).
 The last line printed is one JSON object.
 """
 
@@ -19,6 +21,8 @@ from obelisk.env import GridWorldEnv
 from obelisk.env import cells as C
 from obelisk.tasks import test_task
 from obelisk.worldmodel import WorldModel, WorldModelEnv
+
+TIMED = ("threshold", "moves")
 
 
 def steps_per_second(env, steps: int) -> float:
@@ -46,15 +50,18 @@ def main():
     with open(f"conf/worldmodel/{args.sizes}.yaml") as f:
         sizes = yaml.safe_load(f)["sizes"]
     simulator = GridWorldEnv([test_task()], replicas=args.batch, seed=0)
-    imagination = WorldModelEnv(WorldModel(**sizes).eval(), simulator, seed=0)
+    model = WorldModel(**sizes).eval()
     with torch.no_grad():
         sim = steps_per_second(simulator, args.steps)
-        wm = steps_per_second(imagination, args.steps)
+        wm = {how: steps_per_second(WorldModelEnv(model, simulator, seed=0, binarise=how), args.steps)
+              for how in TIMED}
     print(f"batch {args.batch}, world model {sizes}, {args.threads} threads")
-    print(f"{'simulator (GridWorldEnv)':<28} {sim:14,.0f} env-steps/s")
-    print(f"{'world model (WorldModelEnv)':<28} {wm:14,.0f} env-steps/s")
+    print(f"{'simulator (GridWorldEnv)':<36} {sim:14,.0f} env-steps/s")
+    for how, rate in wm.items():
+        print(f"{'world model (WorldModelEnv), ' + how:<36} {rate:14,.0f} env-steps/s  (simulator / it: {sim / rate:.1f})")
     print(json.dumps({"batch": args.batch, "sizes": args.sizes, "simulator_steps_per_s": round(sim),
-                      "worldmodel_steps_per_s": round(wm), "slowdown": round(sim / wm, 2)}))
+                      **{f"worldmodel_{how}_steps_per_s": round(rate) for how, rate in wm.items()},
+                      **{f"slowdown_{how}": round(sim / rate, 2) for how, rate in wm.items()}}))
 
 
 if __name__ == "__main__":

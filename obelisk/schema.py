@@ -106,7 +106,7 @@ class ThinkingConfig:
     hide: List[str] = field(default_factory=list)  # cells whose planes are zeroed while thinking
     plan: Optional[str] = None  # imagined trials follow this scripted plan (obelisk.planned.PLANS)
     latent_temperature: float = 1.0  # world-model thinking: P's sampling temperature (0: its most likely latent)
-    binarise: str = "threshold"  # world-model thinking: D's output to bits (obelisk.worldmodel.binarise)
+    binarise: str = "moves"  # world-model thinking: D's output to bits (obelisk.worldmodel.binarise; threshold: the paper)
 
 
 @dataclass

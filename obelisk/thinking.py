@@ -212,7 +212,7 @@ IMAGINATIONS = ("simulator", "worldmodel", "encoded", "none")
 def worldmodel_options(thinking_cfg) -> dict:
     """``WorldModelEnv``'s options from a thinking config: P's temperature, the binarisation."""
     return {"latent_temperature": thinking_cfg.get("latent_temperature", 1.0),
-            "binarise": thinking_cfg.get("binarise", "threshold")}
+            "binarise": thinking_cfg.get("binarise", "moves")}
 
 
 def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trials: int = 3,
@@ -252,6 +252,7 @@ def make_thinking_env(real: GridWorldEnv, mode: str, seed: int, n_thinking_trial
         imagination = WorldModelEnv(worldmodel, real, seed=seed + 1, **(worldmodel_options or {}))
     else:
         from obelisk.worldmodel import EncodedEnv
-        imagination = EncodedEnv(simulator_like(real, seed=seed + 1), worldmodel)
+        binarisation = (worldmodel_options or {}).get("binarise", "threshold")
+        imagination = EncodedEnv(simulator_like(real, seed=seed + 1), worldmodel, binarise=binarisation)
     return ThinkingEnv(real, imagination, n_thinking_trials, trial_steps, blank_imagination=blank,
                        decoy_shift=decoy_shift, hidden_codes=[C.CODE_OF[name] for name in hide])

@@ -42,7 +42,7 @@ def _config():
 
 def metrics(cfg, checkpoint: str) -> None:
     agent, _ = load_models(cfg, need_worldmodel=False)
-    model, _ = load_worldmodel(checkpoint, sizes=dict(cfg.worldmodel.sizes))
+    model, _ = load_worldmodel(checkpoint)  # its own sizes: any checkpoint can be diagnosed
     for name, test in (("heldout", False), ("test_task", True)):
         held = agent_episodes(agent, cfg, cfg.worldmodel.data.eval_episodes, int(cfg.seed) + 13 + test, test=test)
         print(name, json.dumps({k: round(v, 4) for k, v in evaluate_worldmodel(model, held).items()}))
@@ -53,7 +53,7 @@ def _count(obs: torch.Tensor, code: int) -> float:
 
 
 def free_run(cfg, checkpoint: str, binarise: str = "threshold", temperature: float = 1.0) -> None:
-    model, _ = load_worldmodel(checkpoint, sizes=dict(cfg.worldmodel.sizes))
+    model, _ = load_worldmodel(checkpoint)  # its own sizes: any checkpoint can be diagnosed
     training = random_tasks(100, torch.Generator().manual_seed(3), withheld=tuple(cfg.curriculum.withheld))
     print("tasks | step | simulator: zombies cows angels agent | world model: zombies cows angels agent")
     for name, tasks, replicas in (("test", [test_task()], 500), ("training", training, 5)):

@@ -151,3 +151,19 @@ def test_an_unknown_binarisation_is_refused_in_one_line():
                       binarise="round")
     with pytest.raises(ValueError, match="thinking.binarise"):
         binarise("round", torch.zeros(1, C.BINARY_SIZE), torch.zeros(1, C.BINARY_SIZE))
+
+
+def test_encoded_thinking_binarises_as_asked_and_keeps_the_true_states_characters_with_moves():
+    from obelisk.worldmodel import EncodedEnv
+
+    torch.manual_seed(0)
+    model = WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=4)
+    start = GridWorldEnv([test_task()], replicas=4, seed=0).reset()["binary_obs"]
+    shown = {how: EncodedEnv(GridWorldEnv([test_task()], replicas=4, seed=0), model, binarise=how).rollout(5)
+             for how in ("threshold", "moves")}
+    for code in C.CHARACTERS:
+        counts = shown["moves"]["next", "binary_obs"][:, :, plane(code)].sum(-1)
+        assert torch.equal(counts, start[:, None, plane(code)].sum(-1).expand(4, 5))
+    assert not torch.equal(shown["threshold"]["next", "binary_obs"], shown["moves"]["next", "binary_obs"])
+    with pytest.raises(ValueError, match="thinking.binarise='round' is unknown"):
+        EncodedEnv(GridWorldEnv([test_task()], replicas=2), model, binarise="round")

@@ -315,8 +315,11 @@ def test_mob_steps_counts_moves_and_ds_mass_next_to_each_mob():
     s, s_next, probs = torch.zeros(1, C.BINARY_SIZE), torch.zeros(1, C.BINARY_SIZE), torch.zeros(1, C.BINARY_SIZE)
     zombie = slice((C.ZOMBIE - 1) * C.N_CELLS, C.ZOMBIE * C.N_CELLS)
     s[0, zombie.start + 40] = s_next[0, zombie.start + 41] = 1.0  # one zombie steps right
+    s[0, zombie.start + 39] = s_next[0, zombie.start + 39] = 1.0  # a second one stays on its left
     probs[0, zombie.start + 41], probs[0, zombie.start + 31], probs[0, zombie.start + 40] = 0.5, 0.25, 0.9
-    assert mob_steps(s, s_next, probs) == (1.0, 0.75)  # its own cell's 0.9 is not a step
+    probs[0, zombie.start + 39] = 0.8
+    # Own cells (0.9, 0.8) are no step; 41 and 31 neighbour the first, 31's neighbours hold no zombie.
+    assert mob_steps(s, s_next, probs) == (1.0, 0.75)
 
 
 def test_a_checkpoint_from_before_the_kernel_loads_without_one_and_refuses_a_config_with_one(tmp_path):

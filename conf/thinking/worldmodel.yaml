@@ -12,4 +12,4 @@ rewards:                 # inside the imagination only (null: as in env), e.g. t
 blank: false             # show all-zero observations while thinking (a baseline)
 hide: []                 # cells shown as empty while thinking, e.g. [zombie] (evaluation; session 16)
 latent_temperature: 1.0  # world-model thinking: P's sampling temperature; 0: its most likely latent (not in the paper)
-binarise: threshold      # world-model thinking: D's bits on above 0.5 (the paper); counts | moves: characters kept (not in the paper)
+binarise: moves          # world-model thinking: characters step as D expects (not in the paper; session 22); threshold: D's bits on above 0.5 (the paper)

@@ -1,5 +1,8 @@
 # The cpu preset's world model: SMALLER than the paper's (hidden 800/500) so that it trains
-# on a few CPU cores; the latent stays the paper's 12 bits (4096 latents).
+# on a few CPU cores; the latent stays the paper's 12 bits (4096 latents). Since session 22 its D
+# also has a 3x3 convolution over s_t's planes and learns its bits by cross-entropy (not in the
+# paper): with the paper's squared error and no convolution D never learnt how mobs step
+# (docs/results.md, session 22).
 defaults:
   - default
   - _self_
@@ -7,8 +10,10 @@ sizes:
   hidden_autoencoder: 256
   hidden_predictor: 256
   latent_bits: 12
+  decoder_kernel: 3
 autoencoder:
   steps: 6000
+  obs_loss: bce
   batch_size: 256
 predictor:
   steps: 4000

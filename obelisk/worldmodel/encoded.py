@@ -5,7 +5,9 @@ s_t+1)) instead of the true s_t+1: the world model with a perfect next-latent pr
 s_t is the simulator's true current observation (never the decoded one), so errors do not
 compound. The reward is D's too (clamped to [-10, 10]), as thinking in the world model
 would perceive it; ``decoded_reward=False`` shows the simulator's reward instead. Door
-state, ``world`` and ``initial_state`` are the simulator's (the truth).
+state, ``world`` and ``initial_state`` are the simulator's (the truth). ``binarise`` turns D's
+logits into bits as in ``WorldModelEnv`` (``obelisk.worldmodel.binarise``; ``moves`` steps the
+true s_t's characters), so the ablation differs from world-model thinking in the latent alone.
 
 This is a plain ``EnvBase`` rather than a TorchRL ``Transform``: a transform sees only the
 observation it produced itself (the decoded one) at the next step, not the true s_t.
@@ -24,6 +26,7 @@ from torchrl.envs import EnvBase
 
 from obelisk.env import cells as C
 from obelisk.env.gridworld import GridWorldEnv
+from obelisk.worldmodel.binarise import BINARISATIONS, binarise
 from obelisk.worldmodel.env import copy_specs
 from obelisk.worldmodel.nets import WorldModel
 
@@ -33,8 +36,13 @@ class EncodedEnv(EnvBase):
 
     batch_locked = True
 
-    def __init__(self, simulator: GridWorldEnv, model: WorldModel, decoded_reward: bool = True):
+    def __init__(self, simulator: GridWorldEnv, model: WorldModel, decoded_reward: bool = True,
+                 binarise: str = "threshold"):
+        if binarise not in BINARISATIONS:
+            raise ValueError(f"thinking.binarise={binarise!r} is unknown; "
+                             f"choose one of {', '.join(BINARISATIONS)}")
         super().__init__(device=simulator.device, batch_size=simulator.batch_size)
+        self.binarise, self.rng = binarise, torch.Generator(device=simulator.device).manual_seed(0)
         copy_specs(self, simulator)
         self.simulator = simulator
         self.model = model.to(self.device).eval()
@@ -44,6 +52,8 @@ class EncodedEnv(EnvBase):
 
     def _set_seed(self, seed: int | None):
         self.simulator.set_seed(seed)
+        if seed is not None:
+            self.rng.manual_seed(seed)
 
     @property
     def world(self):
@@ -71,11 +81,12 @@ class EncodedEnv(EnvBase):
         true_reward = nxt["reward"].view(-1)
         obs_logits, reward, _ = self.model.autoencode(self._true_obs, action, true_reward,
                                                       nxt["binary_obs"])
+        shown = binarise(self.binarise, self._true_obs, obs_logits, self.rng)
         self._true_obs = nxt["binary_obs"].clone()
         reward = reward.clamp(-10.0, 10.0) if self.decoded_reward else true_reward
         out = nxt.select(*self.observation_spec.keys(), *self.full_done_spec.keys()).clone()
         obs = out["observation"]
-        obs[:, :C.BINARY_SIZE] = (obs_logits > 0).float()
+        obs[:, :C.BINARY_SIZE] = shown
         obs[:, C.PREV_REWARD] = reward
         out["binary_obs"] = obs[:, :C.BINARY_SIZE]
         out["reward"] = reward.view(-1, 1)

@@ -139,12 +139,14 @@ def mob_bits(obs: torch.Tensor) -> float:
 
 
 def mob_steps(obs: torch.Tensor, next_obs: torch.Tensor, next_probs: torch.Tensor) -> tuple[float, float]:
-    """(cells a mob newly holds in ``next_obs``, D's ``next_probs`` on the four cells next to each mob), in all."""
+    """(cells a mob plane newly holds in ``next_obs``, D's ``next_probs`` on the cells next to each mob
+    that its plane did not hold), in all: both count steps, not mobs that stay or their neighbours."""
     moved = mass = 0.0
     for code in C.MOBS:
         was, now = obs[..., plane(code)], next_obs[..., plane(code)]
         moved += (now * (1 - was)).sum().item()
-        mass += (neighbour_weights(next_probs[..., plane(code)])[..., 1:, :, :].sum(-3) * grid(was)).sum().item()
+        fresh = next_probs[..., plane(code)] * (1 - was)
+        mass += (neighbour_weights(fresh)[..., 1:, :, :].sum(-3) * grid(was)).sum().item()
     return moved, mass
 
 
@@ -183,7 +185,7 @@ def evaluate_worldmodel(model: WorldModel, data: TrialData, chunk_trials: int = 
     in D's binarised output, with E's latent or P's most likely one, over those in the truth
     (mobs die only by a killer or an angel: well below 1 means imagined mobs vanish).
     mobs_moved: the share of mobs that step to another cell, in the truth; mob_step_mass: D's
-    probability (E's latent) summed over the four cells next to a mob, per mob: near
+    probability (E's latent) summed over the free cells next to a mob, per mob: near
     mobs_moved if D knows how mobs move, near 0 if it only copies them (session 22).
     """
     was_training = model.training
