@@ -18,6 +18,7 @@ from obelisk.research.outcomes import OutcomeRecorder
 from obelisk.research.probes import probed_thinking_env
 from obelisk.schema import ThinkingConfig
 from obelisk.tasks import Task, test_task
+from obelisk.tasks.families.family import Family
 from obelisk.thinking import ThinkingEnv, make_thinking_env
 
 # What the A2C loss reads (``embed`` with its graph when the episode is played with gradients).
@@ -90,11 +91,13 @@ def run_episode(agent, env, seed: int, actions: str = "sample", fast: bool = Tru
 
 def evaluate(agent, env_cfg: dict, thinking: ThinkingConfig, n_envs: int, seed: int,
              task: Task | list[Task] | None = None, worldmodel=None, device="cpu",
-             actions: str = "sample", fast: bool = True) -> dict:
+             actions: str = "sample", fast: bool = True, family: Family | None = None) -> dict:
     """Run ``n_envs`` copies of ``task`` (default: the test task, randomly flipped) once
     (``fast``: on plain tensors where ``obelisk.fast_episode`` can).
 
-    ``task`` may be a list (a training pool): ``n_envs // len(task)`` copies of each.
+    ``task`` may be a list (a training pool, a benchmark split): ``n_envs // len(task)`` copies
+    of each. With a benchmark ``family`` (its maps as ``task``), ``solved`` is the share of envs
+    whose final world that family calls solved.
 
     Returns ``{"thinking", "n_envs", "trial_reward": [...], "door_open": [...]}``;
     ``door_open`` is None when the map has no room of angels behind a diggable door; with one,
@@ -115,12 +118,17 @@ def evaluate(agent, env_cfg: dict, thinking: ThinkingConfig, n_envs: int, seed: 
     final = run_episode(agent, env, seed, actions, fast)
     returns = final["trial_return"].double()
     gain = returns[:, -1] - returns[:, 0]
+    solved = None
+    if family is not None:
+        marks = torch.stack([family.marks(t.rows) for t in tasks]).repeat_interleave(replicas, 0)
+        solved = round(float(family.solved(real.world, marks.to(real.device)).float().mean()), 4)
     return {
         "thinking": label(thinking) + ("+mode actions" if actions == "mode" else ""),
         "n_envs": real.batch_size[0],
         "trial_reward": [round(v, 4) for v in final["trial_return"].mean(0).tolist()],
         "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()]
                       if has_door else None),
+        "solved": solved,
         "trial_reward_se": [round(v, 4) for v in _standard_error(returns).tolist()],
         "real_minus_first": [round(float(gain.mean()), 4), round(float(_standard_error(gain)), 4)],
         "outcomes": recorder.summary() if recorder is not None else None,

@@ -49,7 +49,8 @@ def read_scalar(csv_root: str, key: str) -> tuple[list[int], list[float]]:
 
 
 def plot_training_curve(csv_root: str, path: str, pretrain_episodes: int | None = None) -> str:
-    """Figure 4: test-task reward of trial 1 (thinking) and the last trial (real) over training."""
+    """Figure 4: the reward of trial 1 (thinking) and the last trial (real) over training, on the
+    validation maps of the paper's family (``obelisk.train.metrics``: training never sees a test map)."""
     fig, ax = plt.subplots(figsize=(6, 3.4))
     for key, label in (("eval/trial1_reward", "trial 1 (first thinking trial)"),
                        ("eval/trial4_reward", "trial 4 (real)"),
@@ -60,7 +61,7 @@ def plot_training_curve(csv_root: str, path: str, pretrain_episodes: int | None 
     if pretrain_episodes:
         ax.axvspan(0, pretrain_episodes, color="0.9", label="pre-training")
     ax.set_xlabel("episode")
-    ax.set_ylabel("test-task reward")
+    ax.set_ylabel("reward, validation maps")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=100)

@@ -29,7 +29,7 @@ from obelisk.env import cells as C
 from obelisk.evaluate import load_models
 from obelisk.tasks import test_task
 from obelisk.tasks.generate import random_tasks
-from obelisk.train.worldmodel import agent_episodes
+from obelisk.train.worldmodel import agent_episodes, validation_maps
 from obelisk.worldmodel import WorldModel, WorldModelEnv, evaluate_worldmodel, load_worldmodel
 from obelisk.choices import BINARISATIONS
 from obelisk.worldmodel.train import mob_bits, mob_steps, train_autoencoder
@@ -45,8 +45,9 @@ def _config():
 def metrics(cfg, checkpoint: str) -> None:
     agent, _ = load_models(cfg, need_worldmodel=False)
     model, _ = load_worldmodel(checkpoint)  # its own sizes: any checkpoint can be diagnosed
-    for name, test in (("heldout", False), ("test_task", True)):
-        held = agent_episodes(agent, cfg, cfg.worldmodel.data.eval_episodes, int(cfg.seed) + 13 + test, test=test)
+    for name, maps in (("heldout", None), ("validation", validation_maps(cfg))):
+        held = agent_episodes(agent, cfg, cfg.worldmodel.data.eval_episodes, int(cfg.seed) + 13 + (maps is not None),
+                              maps)
         print(name, json.dumps({k: round(v, 4) for k, v in evaluate_worldmodel(model, held).items()}))
 
 

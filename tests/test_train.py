@@ -238,3 +238,22 @@ def test_curriculum_random_flip_mirrors_some_training_envs_and_the_imagination_w
     assert bool(mirrored.any()) is flip
     assert ((start == task_grid).flatten(1).all(1) | mirrored).all()
     assert torch.equal(env.imagination.world.grid, start)
+
+
+def test_training_time_evaluation_plays_validation_maps_only(smoke_cfg, tmp_path, monkeypatch):
+    """Training never sees a test map: its evaluation plays every family's validation maps, no
+    test-split map and never the paper's test task, and logs each family's solved share."""
+    from obelisk.tasks import test_task
+    from obelisk.tasks.families.suite import FAMILIES
+    import obelisk.train.metrics as metrics_module
+
+    played = []
+    real_evaluate = metrics_module.evaluate
+    monkeypatch.setattr(metrics_module, "evaluate",
+                        lambda *a, **kw: played.extend(kw["task"]) or real_evaluate(*a, **kw))
+    metrics = AgentTrainer(smoke_cfg(), str(tmp_path / "a.pt")).evaluate()
+    rows = {t.rows for t in played}
+    validation = {m.task.rows for f in FAMILIES.values() for m in f.split("validation")}
+    test = {m.task.rows for f in FAMILIES.values() for m in f.split("test")} | {test_task().rows}
+    assert rows and rows <= validation and not rows & test
+    assert {f"eval/{name}_solved" for name in FAMILIES} <= set(metrics)

@@ -216,12 +216,13 @@ class AgentTrainer:
                 "curriculum/pool_mean_score": float(torch.nan_to_num(self.pool.scores).mean())}
 
     def evaluate(self) -> dict:
-        """The test task's figures, under ``eval/``."""
+        """The benchmark's validation figures (``obelisk.train.metrics``), under ``eval/``."""
         metrics = evaluation_metrics(self.agent, "eval", env_cfg=self.env_cfg,
                                      thinking=self._training_thinking(self.thinking.train_mode),
                                      n_envs=self.cfg.train.eval_envs,
                                      seed=self._episode_seed(self.episode, stream=2), device=self.device,
-                                     fast=self.cfg.train.fast_rollout)
+                                     fast=self.cfg.train.fast_rollout, families=list(self.cfg.benchmark.families),
+                                     map_seed=int(self.cfg.benchmark.map_seed))
         self.last_eval, self.last_eval_episode = metrics, self.episode
         return metrics
 

@@ -142,7 +142,7 @@ def sealed_by_trees(world: World, marks: torch.Tensor) -> torch.Tensor:
     agent = (grid == C.AGENT).long().argmax(1)
     around = torch.stack([grid.gather(1, (agent + off).view(-1, 1)).squeeze(1)
                           for off in (-(C.SIZE + 2), C.SIZE + 2, -1, 1)], 1)
-    open_codes = torch.tensor(PASSABLE)
+    open_codes = torch.tensor(PASSABLE, device=grid.device)
     closed = ~torch.isin(around, open_codes).any(1)
     return closed & (around == C.EMPTY_TREE).any(1)
 
