@@ -22,11 +22,14 @@ run_dir: ${hydra:runtime.output_dir}
 
 train:
   episodes: 3000         # agent training episodes (set by the preset)
-  eval_every: 100        # evaluate on the test task every N episodes
-  eval_envs: 1000        # test-task batch during training
+  eval_every: 100        # evaluate on the benchmark's validation maps every N episodes (never a test map)
+  eval_envs: 1000        # envs per benchmark family in that evaluation
   checkpoint_every: 50
   log_every: 10
   fast_rollout: true     # play episodes on plain tensors (obelisk/fast_episode.py); false: TorchRL's step loop
+  # The checkpoint rule, fixed before the run: which weights agent.pt holds. last: the last episode's.
+  # best_validation: those of the evaluation with the best validation score (obelisk.train.metrics).
+  keep: last
 
 eval:
   n_envs: 5000

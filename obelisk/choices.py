@@ -22,6 +22,9 @@ ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or t
 BINARISATIONS = ("threshold", "sample", "counts", "moves")  # D's output to bits (worldmodel.binarise)
 OBS_LOSSES = ("mse", "bce")  # the autoencoder's loss on the bits (worldmodel.train)
 DECODER_KERNELS = (0, 1, 3, 5)  # odd, so that the padding keeps 9x9
+# Which weights a training run's agent.pt holds: the last episode's, or those of the training-time
+# evaluation (the benchmark's validation split, obelisk.train.metrics) that scored best.
+KEEP_RULES = ("last", "best_validation")
 LOGGERS = ("wandb", "csv", "tensorboard", "none")
 WANDB_MODES = ("offline", "online")
 

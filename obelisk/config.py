@@ -21,7 +21,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 import obelisk.schema  # noqa: F401  registers obelisk_schema, which conf/config.yaml names
 from obelisk.choices import (ACTIONS, ADVANTAGES, BASELINES, CELL_NAMES, DECODER_KERNELS, EVAL_MODES,
-                             GRADIENTS, LOGGERS, OBS_LOSSES, STAGES, TRAIN_THINKING_MODES, WANDB_MODES)
+                             GRADIENTS, KEEP_RULES, LOGGERS, OBS_LOSSES, STAGES, TRAIN_THINKING_MODES, WANDB_MODES)
 
 # -- value checks that types cannot express --------------------------------------
 AT_LEAST_ONE = ("curriculum.n_tasks", "curriculum.replicas", "curriculum.generate_every",
@@ -49,6 +49,7 @@ def _choices() -> dict:
             "agent.loss.gradient": GRADIENTS, "curriculum.baseline": BASELINES,
             "logger.backend": LOGGERS, "logger.mode": WANDB_MODES,
             "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES), "eval.actions": ACTIONS,
+            "train.keep": KEEP_RULES,
             "worldmodel.sizes.decoder_kernel": DECODER_KERNELS, "worldmodel.autoencoder.obs_loss": OBS_LOSSES}
 
 

@@ -175,6 +175,7 @@ class TrainConfig:
     # step loop's episodes, tests/test_fast_episode.py); false: TorchRL's loop.
     fast_rollout: bool = True
     snapshot_every: int = 0  # > 0: also write agent_<episode>.pt this often
+    keep: str = "last"  # agent.pt's weights: last | best_validation (obelisk.choices.KEEP_RULES)
 
 
 @dataclass

@@ -35,7 +35,8 @@ def _train_agent(cfg: DictConfig, logger: RunLogger):
     with progress_bar(total=cfg.train.episodes, desc="agent", unit="ep") as bar:
         trainer = train_agent(cfg, cfg.run_dir, logger, progress=bar)
     path = os.path.join(cfg.run_dir, "agent.pt")
-    trainer.export(path, manifest(cfg, episodes=trainer.episode))
+    kept = trainer.keep.choose(trainer)  # the checkpoint rule, train.keep
+    trainer.export(path, manifest(cfg, episodes=trainer.episode, kept=kept))
     if os.path.isdir(os.path.join(cfg.run_dir, "csv")):  # Figure 4, from the evaluation logs
         from obelisk.plots import plot_training_curve
 

@@ -75,6 +75,7 @@ BAD = [  # (overrides, what the one-line message must say)
     (["logger=kafka"], "Could not find 'logger/kafka'"),
     (["thinking.probes.plan=dance"], "thinking.probes.plan='dance' is unknown; choose one of None, angel_door"),
     (["eval.actions=greedy"], "eval.actions='greedy' is unknown; choose one of sample, mode"),
+    (["train.keep=best"], "train.keep='best' is unknown; choose one of last, best_validation"),
     (["thinking.binarise=round"],
      "thinking.binarise='round' is unknown; choose one of threshold, sample, counts, moves"),
     (["worldmodel.autoencoder.obs_loss=l1"], "worldmodel.autoencoder.obs_loss='l1' is unknown; choose one of mse, bce"),

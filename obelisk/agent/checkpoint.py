@@ -50,3 +50,8 @@ def load_agent(path: str, observation_spec, action_spec) -> tuple[LSTMActorCriti
             raise CheckpointError(f"checkpoint {path} has {key}={value}, the env needs {key}={want[key]}")
     agent.load_state_dict(state)
     return agent, payload.get("manifest", {"episode": payload.get("episode")})
+
+
+def load_agent_weights(path: str, agent: LSTMActorCritic) -> None:
+    """Load the exported agent ``path`` into ``agent``, which must have its sizes."""
+    agent.load_state_dict(load_checkpoint(path, "agent", agent_signature(agent))["agent"])

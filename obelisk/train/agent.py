@@ -22,6 +22,7 @@ from obelisk.schema import ProbesConfig, ThinkingConfig
 from obelisk.tasks import test_task
 from obelisk.train.logging import postfix, trim_scalar_logs
 from obelisk.train.resume import settings
+from obelisk.train.keep import CheckpointRule
 from obelisk.train.metrics import evaluation_metrics
 
 ESTIMATORS = {"gae": ValueEstimators.GAE, "mc": ValueEstimators.TD1}
@@ -90,6 +91,7 @@ class AgentTrainer:
             self._init_weights(cfg.train.init_agent, probe)
         self.episode = 0
         self.last_eval, self.last_eval_episode = {}, None
+        self.keep = CheckpointRule(cfg.train.keep, cfg.benchmark.families, os.path.dirname(checkpoint_path))
         self._env, self._env_tasks = None, None
 
     def _init_weights(self, path: str, probe) -> None:
@@ -224,6 +226,7 @@ class AgentTrainer:
                                      fast=self.cfg.train.fast_rollout, families=list(self.cfg.benchmark.families),
                                      map_seed=int(self.cfg.benchmark.map_seed))
         self.last_eval, self.last_eval_episode = metrics, self.episode
+        metrics["eval/validation_score"] = self.keep.consider(self, metrics)
         return metrics
 
     # -- checkpoints -----------------------------------------------------------
@@ -233,7 +236,7 @@ class AgentTrainer:
 
     def save(self) -> None:
         payload = {"episode": self.episode, "agent": self.agent.state_dict(),
-                   "optim": self.optim.state_dict(), "pool": self.pool.state_dict(),
+                   "optim": self.optim.state_dict(), "pool": self.pool.state_dict(), "keep": self.keep.state_dict(),
                    "config": settings(self.cfg)}  # what a resume compares its settings with
         save_checkpoint(self.checkpoint_path, payload, kind="agent_training", signature=self.signature(),
                         may_be_nan=("pool",))  # unscored tasks have nan scores
@@ -258,6 +261,7 @@ class AgentTrainer:
         for group in self.optim.param_groups:  # the saved state holds the old lr: follow the settings
             group["lr"] = float(self.cfg.agent.optim.lr)
         self.pool.load_state_dict(state["pool"])
+        self.keep.load_state_dict(state.get("keep"))
         self.episode = state["episode"]
 
     def export(self, path: str, manifest: dict) -> None:
