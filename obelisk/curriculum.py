@@ -58,12 +58,12 @@ class TaskPool:
             paper): the first thinking trial's reward, taken as "pre-thinking" performance.
             ``blank``: the real trial's reward in an episode whose thinking trials show blank
             observations, so the score is the value of what was imagined. The trainer runs
-            that extra episode; see ``docs/results.md`` for why (the agent acts differently
+            that extra episode; see ``docs/findings.md`` for why (the agent acts differently
             while thinking, so the first trial is no estimate of pre-thinking performance).
         keep_starting: the first ``keep_starting`` slots (the starting tasks, in order) are
             never replaced. 0 (the paper, which keeps a starting task only while it scores
             above the worst): every slot can go. At our scale the generated tasks then crowd
-            out the starting skills (``docs/results.md``; measured in 085c10b, 2026-12-14).
+            out the starting skills (``docs/findings.md``; measured in 085c10b, 2026-12-14).
         starting_tasks: names of the pre-training tasks (``obelisk.tasks.library``); None: the
             default 10. The pool tiles them, so the first ``len(starting_tasks)`` slots hold one each.
         warmup_episodes: the first episodes (counted within ``pretrain_episodes``) play
@@ -72,7 +72,7 @@ class TaskPool:
         warmup_thinking: the thinking mode while warming up (``none``: one real trial, 4x
             cheaper; None: as in training). The trainer reads it; the pool only keeps it.
             ``experiment=research/staged`` warms up 400 episodes without thinking (0.9 s an episode on
-            the 2-core CPU, against about 2.8 s with it; ``docs/results.md``, 075b051).
+            the 2-core CPU, against about 2.8 s with it; ``docs/findings.md``, 075b051).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 

@@ -1,7 +1,7 @@
 """The critic's value of the test task's first observation, on the map as drawn and mirrored.
 
 Could an agent choose which side of the flipped test task to play by its own value estimate
-(``docs/results.md``)? This gives a deterministic number per side and agent (one env, the
+(``docs/findings.md``)? This gives a deterministic number per side and agent (one env, the
 start of the first thinking trial, fresh LSTM state).
 
     python scripts/critic_sides.py checkpoints/cpu/agent.pt [more agents]

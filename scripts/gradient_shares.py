@@ -5,7 +5,7 @@ writes the trainer's advantages, and prints the norm of each A2C term's gradient
 objective, critic, entropy) on the LSTM that the actor and the critic share, and on the whole
 net; last, one JSON line. The critic's share was ~460x the policy's on the layout set
 (``782b8c7``, 2026-12-16), which is why ``experiment=research/staged`` weighs the critic 0.01
-(``docs/results.md``).
+(``docs/findings.md``).
 
     python scripts/gradient_shares.py experiment=research/layout
     python scripts/gradient_shares.py --agent <run_dir>/agent_training.pt experiment=research/layout

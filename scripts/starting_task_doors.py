@@ -1,7 +1,7 @@
 """P(door dug) in each trial on starting tasks that have an angels' door, after simulator and blank thinking.
 
 Do the agent's training tasks most like the test task show the harm that simulator thinking
-does on the test task (docs/results.md, "What the agent imagines on each side")?
+does on the test task (docs/findings.md, "What the agent imagines on each side")?
 
     python scripts/starting_task_doors.py --agent <agent.pt> --envs 500 [hydra overrides]
 """

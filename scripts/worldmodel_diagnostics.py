@@ -1,4 +1,4 @@
-r"""World-model diagnostics behind docs/results.md ("imagined mobs vanish").
+r"""World-model diagnostics behind docs/findings.md (E3: "Do imagined mobs vanish?").
 
     python scripts/worldmodel_diagnostics.py metrics checkpoints/cpu/worldmodel.pt
     python scripts/worldmodel_diagnostics.py free-run checkpoints/cpu/worldmodel.pt \

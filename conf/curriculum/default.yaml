@@ -13,7 +13,7 @@ withheld: [zombie, angel, killer]  # never all together in a training task (the 
 # The task score is last-trial reward minus this baseline. first_trial (the paper): the first
 # thinking trial. blank: the real trial after blank thinking trials (one extra episode per
 # generation event for the candidates and one for the pool), so the score measures what the
-# imagined trials are worth; docs/results.md shows why first_trial misleads at our scale.
+# imagined trials are worth; docs/findings.md shows why first_trial misleads at our scale.
 baseline: first_trial
 keep_starting: 0       # first slots (the starting tasks) never replaced; 0 = the paper: all can go
 starting_tasks: null   # names from obelisk/tasks/library.py, tiled into the pool; null: the default 10

@@ -2,7 +2,7 @@
 # on a few CPU cores; the latent stays the paper's 12 bits (4096 latents). Its D also has a
 # 3x3 convolution over s_t's planes and learns its bits by cross-entropy (not in the paper):
 # with the paper's squared error and no convolution D never learnt how mobs step
-# (docs/results.md; bfb6790, 2026-12-18).
+# (docs/findings.md; bfb6790, 2026-12-18).
 defaults:
   - default
   - _self_

@@ -55,7 +55,7 @@ STARTING_TASKS_ASCII = {
     """,
     # Killers on cows (+1); each killer is used up by one kill. Dense, so that a
     # near-random policy kills often enough to learn from (4 cows and 2 killers
-    # did not teach it in 600 episodes: docs/results.md, 085c10b, 2026-12-14).
+    # did not teach it in 600 episodes: docs/findings.md, 085c10b, 2026-12-14).
     "kill_cows": """
         C.C.C.C.C
         .........
@@ -69,7 +69,7 @@ STARTING_TASKS_ASCII = {
     """,
     # Dig a diggable door with a killer to reach the fruit trees behind it: a killer
     # on every side of the agent and a door row before each row of trees, so that
-    # digging is found (one door behind a wall was never dug: docs/results.md, 085c10b).
+    # digging is found (one door behind a wall was never dug: docs/findings.md, 085c10b).
     "dig_to_trees": """
         TTTTTTTTT
         DDDDDDDDD
@@ -258,7 +258,7 @@ STARTING_TASKS_ASCII = {
     """,
     # dig_the_door with the test task's zombies and cow (``experiment=research/zombie_door``):
     # the layout set's agent digs the door alone but, with zombies about, leaves the killer
-    # where it lies (docs/results.md, 075b051, 2026-12-16). Allowed: zombie + killer, no angel. It and
+    # where it lies (docs/findings.md, 075b051, 2026-12-16). Allowed: zombie + killer, no angel. It and
     # its mirror image are both in the set, so that "the left door" is not the lesson (the
     # test task is flipped at evaluation); the trees tell the side.
     "dig_the_door_zombies": """

@@ -4,7 +4,7 @@
 * ``sample`` (not in the paper; ``4834a60``): each bit is drawn with D's p (it does not keep the mobs).
 * ``counts`` (not in the paper; ``7b0dd05``): as ``threshold``, except the four character
   planes. D hedges a mob's move over its five possible cells, each below 0.5, so
-  ``threshold`` erases it (``docs/results.md``, "imagined mobs vanish"). Here each character
+  ``threshold`` erases it (``docs/findings.md``, E3: "Do imagined mobs vanish?"). Here each character
   plane keeps as many cells as the previous observation held, D's most likely ones: no
   imagined character vanishes, and none dies either (so an imagined angel kills no zombie).
   Where D gives no cell any weight, a character stays in its previous cell.

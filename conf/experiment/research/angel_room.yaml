@@ -6,7 +6,7 @@
 # angels the agent leaves the killer where it lies. Here the killer pays, by digging into the
 # angels' room. Still no zombie + angel + killer. 21 tasks x 10 replicas.
 #   python run.py experiment=research/angel_room
-# The run of docs/results.md (c73f158, 2026-12-17) was warm-started from agent 721b596 and ran
+# The run of docs/findings.md (c73f158, 2026-12-17) was warm-started from agent 721b596 and ran
 # 1200 episodes (to 600, then resume=true); its end is agent 75b3e33 (docs/findings.md), from
 # which the shipped agent's last stage (research/angel_room_no_hideout) starts.
 #   git show 721b596:checkpoints/cpu/agent.pt > <agent.pt>

@@ -7,7 +7,7 @@
 # 4) the worst (-19.4). Only an imagined trial that frees them tells the two apart, which is
 # the test task's question and Table 2's manipulation. 23 tasks x 10 replicas.
 #   python run.py experiment=research/angels_open
-# The run of docs/results.md (4f70835, 2026-12-17) was warm-started, as research/cursed's two
+# The run of docs/findings.md (4f70835, 2026-12-17) was warm-started, as research/cursed's two
 # arms were, from the research/lookalike run with the imagined reward in the loss (26b456c):
 #   python run.py experiment=research/angels_open train.init_agent=<run_dir>/agent_1500.pt \
 #     curriculum.warmup_episodes=0 curriculum.pretrain_episodes=1500 train.episodes=1500

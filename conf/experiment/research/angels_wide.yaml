@@ -6,7 +6,7 @@
 # best, staying beside it -14.37, freeing the angels -0.54, and cursed about -21 (scripted,
 # scripts/test_task_strategies.py). 23 tasks x 10 replicas.
 #   python run.py experiment=research/angels_wide
-# The run of docs/results.md (9d1c8fb, 2026-12-17) was warm-started from the angels_open run's
+# The run of docs/findings.md (9d1c8fb, 2026-12-17) was warm-started from the angels_open run's
 # episode 750:
 #   python run.py experiment=research/angels_wide train.init_agent=<run_dir>/agent_750.pt \
 #     curriculum.warmup_episodes=0 curriculum.pretrain_episodes=1500 train.episodes=750

@@ -6,7 +6,7 @@
 # test task. The imagined trials' reward is in the loss (not the paper's): without it they
 # never learn to try anything (26b456c, 2026-12-17). 21 tasks x 10 replicas.
 #   python run.py experiment=research/cursed
-# The run of docs/results.md (c86ff34, 2026-12-17) was warm-started from the imagined-reward
+# The run of docs/findings.md (c86ff34, 2026-12-17) was warm-started from the imagined-reward
 # run of 26b456c:
 #   python run.py experiment=research/cursed train.init_agent=<run_dir>/agent_training.pt \
 #     curriculum.warmup_episodes=0 curriculum.pretrain_episodes=1500 train.episodes=1500

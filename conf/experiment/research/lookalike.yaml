@@ -6,7 +6,7 @@
 # food task only by tasting, which an imagined trial does for free (the positive control,
 # scripts/thinking_control.py, learnt this). 19 tasks x 10 replicas.
 #   python run.py experiment=research/lookalike
-# The run of docs/results.md (cfea554, 2026-12-17) was warm-started from the zombie_door run
+# The run of docs/findings.md (cfea554, 2026-12-17) was warm-started from the zombie_door run
 # of cc3d1b7, without the warm-up and without generation events:
 #   python run.py experiment=research/lookalike train.init_agent=<run_dir>/agent_1250.pt \
 #     curriculum.warmup_episodes=0 curriculum.pretrain_episodes=1500 train.episodes=1500

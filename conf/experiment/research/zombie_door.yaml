@@ -5,7 +5,7 @@
 # the killer where it lies; these teach digging with them about. Still no zombie + angel +
 # killer: angels are behind a diggable door in no training task.
 #   python run.py experiment=research/zombie_door
-# The run of docs/results.md (cc3d1b7, 2026-12-16) was warm-started from a staged run's weights,
+# The run of docs/findings.md (cc3d1b7, 2026-12-16) was warm-started from a staged run's weights,
 # without the warm-up:
 #   python run.py experiment=research/zombie_door train.init_agent=<run_dir>/agent_training.pt \
 #     curriculum.warmup_episodes=0 curriculum.pretrain_episodes=400
