@@ -149,3 +149,21 @@ def test_an_unknown_family_is_one_line_naming_it_and_exit_2(tmp_path):
     assert result.stderr.strip() == ("error: benchmark.families holds 'dragons', not a family; "
                                      "choose from angels, barricade, pen, armoury")
     assert not (tmp_path / "results.json").exists()
+
+
+def test_the_symmetry_script_plays_the_eight_symmetries_of_the_test_map(tmp_path):
+    """scripts/test_map_symmetries.py: every symmetry under the three conditions, rates in [0, 1],
+    the thinking value simulator minus the better control."""
+    import json
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    out = subprocess.run([sys.executable, "scripts/test_map_symmetries.py", "--envs", "4", "--threads", "1"],
+                         cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
+    rows = json.loads(out.splitlines()[-1])["door_open_real"]
+    assert list(rows) == ["id", "rot90", "rot180", "rot270", "flip", "flip_rot90", "flip_rot180", "flip_rot270"]
+    for r in rows.values():
+        assert all(0.0 <= r[c] <= 1.0 for c in ("simulator", "blank", "none"))
+        assert r["thinking_value"] == round(r["simulator"] - max(r["blank"], r["none"]), 4)
