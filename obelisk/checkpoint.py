@@ -18,11 +18,12 @@ obelisk.checkpoint.CheckpointError: checkpoint ... was saved with hidden=8, this
 
 import os
 import pickle
-import subprocess
 import sys
 import tempfile
 
 import torch
+
+from obelisk.provenance import code_commit
 
 
 class CheckpointError(ValueError):
@@ -136,10 +137,5 @@ def load_checkpoint(path: str, kind: str, signature: dict | None = None) -> dict
 
 def manifest(cfg, **extra) -> dict:
     """What produced an artefact: the command, seed, git commit and the given metrics."""
-    try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                                cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
-    except OSError:
-        commit = ""
     return {"command": "python run.py " + " ".join(sys.argv[1:]), "seed": int(cfg.seed),
-            "git_commit": commit, **extra}
+            "git_commit": code_commit(), **extra}

@@ -118,17 +118,12 @@ def evaluate(agent, env_cfg: dict, thinking: ThinkingConfig, n_envs: int, seed: 
     final = run_episode(agent, env, seed, actions, fast)
     returns = final["trial_return"].double()
     gain = returns[:, -1] - returns[:, 0]
-    solved = None
-    if family is not None:
-        marks = torch.stack([family.marks(t.rows) for t in tasks]).repeat_interleave(replicas, 0)
-        solved = round(float(family.solved(real.world, marks.to(real.device)).float().mean()), 4)
-    return {
+    out = {
         "thinking": label(thinking) + ("+mode actions" if actions == "mode" else ""),
         "n_envs": real.batch_size[0],
         "trial_reward": [round(v, 4) for v in final["trial_return"].mean(0).tolist()],
         "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()]
                       if has_door else None),
-        "solved": solved,
         "trial_reward_se": [round(v, 4) for v in _standard_error(returns).tolist()],
         "real_minus_first": [round(float(gain.mean()), 4), round(float(_standard_error(gain)), 4)],
         "outcomes": recorder.summary() if recorder is not None else None,
@@ -136,6 +131,10 @@ def evaluate(agent, env_cfg: dict, thinking: ThinkingConfig, n_envs: int, seed: 
         "door_by_side": (door_by_side(final["trial_door_open"], real.flipped())
                          if has_door and real.random_flip else None),
     }
+    if family is not None:
+        marks = torch.stack([family.marks(t.rows) for t in tasks]).repeat_interleave(replicas, 0)
+        out["solved"] = round(float(family.solved(real.world, marks.to(real.device)).float().mean()), 4)
+    return out
 
 
 def door_by_side(door_open: torch.Tensor, flipped: torch.Tensor) -> dict:

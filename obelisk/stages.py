@@ -7,6 +7,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from obelisk.config import make_run_dir, validate
+from obelisk.provenance import code_commit
 from obelisk.train.logging import RunLogger, progress_bar
 from obelisk.train.resume import prepare
 
@@ -115,6 +116,7 @@ HANDLERS = {"train_agent": stage_train_agent, "train_worldmodel": stage_train_wo
 
 
 def run_stage(cfg: DictConfig) -> dict:
+    code_commit()  # now: the manifests written at the end name the code that ran
     validate(cfg)  # before anything is written
     make_run_dir(cfg.run_dir)
     prepare(cfg)  # a resume without a checkpoint, or with other settings, stops here

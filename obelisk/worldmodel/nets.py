@@ -25,7 +25,7 @@ One more, off by default (``decoder_kernel`` = 0; not in the paper, ``3fc1563``)
 ``decoder_kernel`` convolution over s_t's ten cell planes, also added to D's logits and
 starting at zero. Mobs move one cell at a time, by the same rule everywhere on the grid;
 the per-bit gain and the MLP never learnt it (on the test task and on training tasks
-alike, the shipped D gives a zombie's four neighbour cells p < 0.01, against the
+alike, world model 721b596 gives a zombie's four neighbour cells p < 0.01, against the
 simulator's 0.9 chance that it moves), and a convolution shares one rule across cells.
 
 Observations are the 816-value ``binary_obs`` of ``obelisk.env.cells``; actions are one-hot

@@ -8,7 +8,7 @@
 #   python run.py experiment=research/angel_room
 # The run of docs/findings.md (c73f158, 2026-12-17) was warm-started from agent 721b596 and ran
 # 1200 episodes (to 600, then resume=true); its end is agent 75b3e33 (docs/findings.md), from
-# which the shipped agent's last stage (research/angel_room_no_hideout) starts.
+# which the test-derived agent's last stage (research/angel_room_no_hideout) starts.
 #   git show 721b596:checkpoints/cpu/agent.pt > <agent.pt>
 #   python run.py experiment=research/angel_room train.init_agent=<agent.pt> curriculum.warmup_episodes=0 \
 #     curriculum.pretrain_episodes=1500 train.episodes=1200 train.eval_every=150 train.eval_envs=1000

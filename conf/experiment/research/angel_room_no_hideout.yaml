@@ -5,7 +5,7 @@
 # thinking: 0.961 against 0.088; 4f74010, 2026-12-18), on the mirror image it is not; the reading is that it takes the
 # imagined test task for that map. Still no zombie + angel + killer. 20 tasks x 10 replicas.
 #   python run.py experiment=research/angel_room_no_hideout
-# Its episode 600 from agent 75b3e33 is the shipped agent (49eab3a; checkpoints/cpu/manifest.json).
+# Its episode 600 from agent 75b3e33 is the test-derived agent, shipped until d9d567d (docs/test_derived_agent.md).
 defaults:
   - /experiment/research/angel_room
 curriculum:
