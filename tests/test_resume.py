@@ -141,7 +141,7 @@ def test_a_checkpoint_with_removed_knobs_state_resumes_without_it(smoke_cfg, tmp
     assert len(resumed.optim.state_dict()["state"]) == n_agent
     assert "train/loss_objective" in resumed.step()
     resumed.save()
-    assert set(load_checkpoint(path, "agent_training")) == {"episode", "agent", "optim", "pool", "config"}
+    assert set(load_checkpoint(path, "agent_training")) == {"episode", "agent", "optim", "pool", "config", "keep"}
 
 
 def test_init_agent_starts_from_another_runs_weights_and_refuses_other_sizes(smoke_cfg, tmp_path):
