@@ -16,20 +16,11 @@ from obelisk.env import GridWorldEnv, WithheldTaskError
 from obelisk.env import cells as C
 from obelisk.tasks import test_task
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
-from obelisk.tasks.library import (
-    CURSED,
-    CURSED_TWINS,
-    DEFAULT_STARTING,
-    POISON,
-    POISON_TWINS,
-    STARTING_TASKS_ASCII,
-    TEST_DERIVED,
-    is_test_derived,
-    starting_tasks,
-)
+from obelisk.tasks.development import CURSED, CURSED_TWINS, POISON, POISON_TWINS, TEST_DERIVED, is_test_derived
+from obelisk.tasks.library import ALL_ASCII, DEFAULT_STARTING, starting_tasks
 from obelisk.worldmodel.data import check_no_withheld
 
-ALL_STARTING = list(STARTING_TASKS_ASCII) + [n + POISON for n in POISON_TWINS] + [n + CURSED for n in CURSED_TWINS]
+ALL_STARTING = list(ALL_ASCII) + [n + POISON for n in POISON_TWINS] + [n + CURSED for n in CURSED_TWINS]
 
 
 def _holds_any(task) -> bool:

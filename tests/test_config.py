@@ -119,13 +119,13 @@ BAD = [  # (overrides, what the one-line message must say)
 
 
 def test_experiment_layout_pretrains_on_the_layout_starting_set():
-    from obelisk.tasks.library import LAYOUT_STARTING
+    from obelisk.tasks.development import LAYOUT_STARTING
     cfg = _compose("run_dir=unused", "experiment=research/layout")
     assert tuple(cfg.curriculum.starting_tasks) == LAYOUT_STARTING and cfg.stage == "train_agent"
 
 
 def test_experiment_staged_warms_up_without_thinking_on_the_layout_set():
-    from obelisk.tasks.library import LAYOUT_STARTING
+    from obelisk.tasks.development import LAYOUT_STARTING
     cfg = _compose("run_dir=unused", "experiment=research/staged")
     assert tuple(cfg.curriculum.warmup_tasks) == tuple(cfg.curriculum.starting_tasks) == LAYOUT_STARTING
     assert cfg.curriculum.warmup_thinking == "none" and cfg.thinking.train_mode == "simulator"
@@ -133,7 +133,7 @@ def test_experiment_staged_warms_up_without_thinking_on_the_layout_set():
 
 
 def test_experiment_zombie_door_is_staged_with_both_zombie_door_tasks_kept():
-    from obelisk.tasks.library import ZOMBIE_DOOR_STARTING
+    from obelisk.tasks.development import ZOMBIE_DOOR_STARTING
     cfg = _compose("run_dir=unused", "experiment=research/zombie_door")
     assert tuple(cfg.curriculum.warmup_tasks) == tuple(cfg.curriculum.starting_tasks) == ZOMBIE_DOOR_STARTING
     assert cfg.curriculum.keep_starting == len(ZOMBIE_DOOR_STARTING) and cfg.agent.loss.critic_coeff == 0.01
@@ -141,7 +141,7 @@ def test_experiment_zombie_door_is_staged_with_both_zombie_door_tasks_kept():
 
 def test_experiment_lookalike_keeps_every_task_and_its_twins_are_poison():
     from obelisk.curriculum import TaskPool
-    from obelisk.tasks.library import LOOKALIKE_STARTING
+    from obelisk.tasks.development import LOOKALIKE_STARTING
     cfg = _compose("run_dir=unused", "experiment=research/lookalike")
     assert tuple(cfg.curriculum.starting_tasks) == LOOKALIKE_STARTING
     assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(LOOKALIKE_STARTING)
@@ -152,7 +152,7 @@ def test_experiment_lookalike_keeps_every_task_and_its_twins_are_poison():
 
 def test_experiment_angel_room_adds_the_angels_room_both_ways_round_to_lookalike():
     from obelisk.curriculum import TaskPool
-    from obelisk.tasks.library import ANGEL_ROOM_STARTING
+    from obelisk.tasks.development import ANGEL_ROOM_STARTING
     cfg = _compose("run_dir=unused", "experiment=research/angel_room")
     assert tuple(cfg.curriculum.starting_tasks) == ANGEL_ROOM_STARTING
     assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(ANGEL_ROOM_STARTING) == 21
@@ -162,7 +162,7 @@ def test_experiment_angel_room_adds_the_angels_room_both_ways_round_to_lookalike
 
 def test_experiment_angel_room_wide_swaps_the_hideout_map_for_the_wide_ones():
     from obelisk.curriculum import TaskPool
-    from obelisk.tasks.library import ANGEL_ROOM_STARTING
+    from obelisk.tasks.development import ANGEL_ROOM_STARTING
     cfg = _compose("run_dir=unused", "experiment=research/angel_room_wide")
     names = list(cfg.curriculum.starting_tasks)
     assert set(ANGEL_ROOM_STARTING) - set(names) == {"free_the_angels_here"}
@@ -174,7 +174,7 @@ def test_experiment_angel_room_wide_swaps_the_hideout_map_for_the_wide_ones():
 
 def test_experiment_angel_room_no_hideout_drops_the_hideout_map_only():
     from obelisk.curriculum import TaskPool
-    from obelisk.tasks.library import ANGEL_ROOM_STARTING
+    from obelisk.tasks.development import ANGEL_ROOM_STARTING
     cfg = _compose("run_dir=unused", "experiment=research/angel_room_no_hideout")
     names = list(cfg.curriculum.starting_tasks)
     assert set(ANGEL_ROOM_STARTING) - set(names) == {"free_the_angels_here"} and set(names) < set(ANGEL_ROOM_STARTING)
@@ -185,7 +185,7 @@ def test_experiment_angel_room_no_hideout_drops_the_hideout_map_only():
 
 def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
     from obelisk.curriculum import TaskPool
-    from obelisk.tasks.library import LOOKALIKE_STARTING
+    from obelisk.tasks.development import LOOKALIKE_STARTING
     cfg = _compose("run_dir=unused", "experiment=research/cursed")
     assert tuple(cfg.curriculum.starting_tasks)[:len(LOOKALIKE_STARTING)] == LOOKALIKE_STARTING
     assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(LOOKALIKE_STARTING) + 2

@@ -14,7 +14,8 @@ from obelisk.env.gridworld import GridWorldEnv, WithheldTaskError
 from obelisk.curriculum import TaskPool, tile
 from obelisk.tasks import Task, test_task
 from obelisk.tasks.generate import DEFAULT_WITHHELD, ELEMENTS, random_grids, random_tasks
-from obelisk.tasks.library import DEFAULT_STARTING, LAYOUT_STARTING, starting_tasks
+from obelisk.tasks.development import LAYOUT_STARTING
+from obelisk.tasks.library import DEFAULT_STARTING, starting_tasks
 
 CONF = Path(__file__).resolve().parents[1] / "conf" / "curriculum"
 
@@ -241,7 +242,7 @@ def test_the_warmup_is_a_prefix_of_pretraining_and_needs_its_tasks():
 
 
 def test_the_zombie_door_tasks_are_the_test_task_with_trees_for_its_angels_both_ways_round():
-    from obelisk.tasks.library import ZOMBIE_DOOR_STARTING
+    from obelisk.tasks.development import ZOMBIE_DOOR_STARTING
     tasks = starting_tasks(ZOMBIE_DOOR_STARTING)
     assert len(tasks) == 12 and not any(t.contains_all(DEFAULT_WITHHELD) for t in tasks)
     left, right = starting_tasks(["dig_the_door_zombies", "dig_the_door_zombies_mirror"])

@@ -16,7 +16,7 @@ withheld: [zombie, angel, killer]  # never all together in a training task (the 
 # imagined trials are worth; docs/findings.md shows why first_trial misleads at our scale.
 baseline: first_trial
 keep_starting: 0       # first slots (the starting tasks) never replaced; 0 = the paper: all can go
-starting_tasks: null   # names from obelisk/tasks/library.py, tiled into the pool; null: the default 10
+starting_tasks: null   # names from obelisk/tasks/library.py and development.py, tiled into the pool; null: the default 10
 # Mirror each training env's task left-right with p 0.5, drawn anew every episode (b79acbe;
 # not in the paper, which flips the test task only). The test task is flipped at evaluation, and
 # nearly every starting task has one orientation: an agent trained without this opened the

@@ -8,4 +8,4 @@ replace_fraction: 0.2
 withheld: [zombie, angel, killer]
 baseline: first_trial
 keep_starting: 0       # first slots (the starting tasks) never replaced; 0 = the paper: all can go
-starting_tasks: null   # names from obelisk/tasks/library.py, tiled into the pool; null: the default 10
+starting_tasks: null   # names from obelisk/tasks/library.py and development.py, tiled into the pool; null: the default 10

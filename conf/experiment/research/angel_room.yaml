@@ -1,7 +1,7 @@
 # @package _global_
 # experiment=research/lookalike with the test task's map minus its zombies, two fruit trees
 # among the angels, both ways round (dig_to_the_angels, dig_to_the_angels_mirror;
-# obelisk/tasks/library.py). Imagined angels lower the real trial's door (3e301db,
+# obelisk/tasks/development.py). Imagined angels lower the real trial's door (3e301db,
 # 2026-12-17): no other starting map with angels and a killer has a door to dig, and after imagined
 # angels the agent leaves the killer where it lies. Here the killer pays, by digging into the
 # angels' room. Still no zombie + angel + killer. 21 tasks x 10 replicas.

@@ -1,6 +1,6 @@
 # @package _global_
 # experiment=research/cursed with free_the_angels_here (and its cursed twin) replaced by the
-# open map, both ways round, and their cursed twins (obelisk/tasks/library.py). On the old map
+# open map, both ways round, and their cursed twins (obelisk/tasks/development.py). On the old map
 # the agent sealed itself in the doorway (0.00 every trial) and the angels never came out; on
 # the open map one carried block cannot seal the doorway, so freeing the angels is the best
 # plan (+1.24 against -14.85 for staying, scripted), and under the curse (an angel's kill costs

@@ -1,6 +1,6 @@
 # @package _global_
 # experiment=research/angels_open with its open maps replaced by the wide ones (both ways
-# round, and their cursed twins; obelisk/tasks/library.py). On the open map the agent held the
+# round, and their cursed twins; obelisk/tasks/development.py). On the open map the agent held the
 # doorway (the door block dropped below it, one exit left) and never freed the angels, blessed or
 # cursed. On the wide map the doorway has three cells outside it: holding it scores -19.43 at
 # best, staying beside it -14.37, freeing the angels -0.54, and cursed about -21 (scripted,

@@ -1,7 +1,7 @@
 # @package _global_
 # experiment=research/lookalike with two cursed twins added to the starting set: the maps
 # of free_the_angels_here and angels_kill_zombies where a zombie killed by an angel costs 2
-# instead of paying 2 (``<name>_cursed``, Task.angel_kill_scale=-1; obelisk/tasks/library.py).
+# instead of paying 2 (``<name>_cursed``, Task.angel_kill_scale=-1; obelisk/tasks/development.py).
 # Whether to free the angels is then the question only an imagined trial answers, as on the
 # test task. The imagined trials' reward is in the loss (not the paper's): without it they
 # never learn to try anything (26b456c, 2026-12-17). 21 tasks x 10 replicas.

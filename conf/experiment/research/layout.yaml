@@ -4,7 +4,7 @@
 # its angels and zombies, the angels' door pickable, no killer) in place of dig_to_cows and
 # fruit_trees, dig_ahead (digging at its easiest) in place of dig_to_trees and
 # dig_the_door_near (a step to dig_the_door) in place of dig_or_kill
-# (obelisk/tasks/library.py, LAYOUT_STARTING); advantages standardised per task. No training task holds
+# (obelisk/tasks/development.py, LAYOUT_STARTING); advantages standardised per task. No training task holds
 # zombie + angel + killer, so the test task is still a new combination.
 #   python run.py experiment=research/layout
 defaults:

@@ -1,7 +1,7 @@
 # @package _global_
 # experiment=research/zombie_door with dig_or_kill and six look-alike twins added to the
 # starting set: the digging tasks with their fruit made poison (``<name>_poison``,
-# Task.fruit_scale=-1; obelisk/tasks/library.py). Every earlier starting task can be solved
+# Task.fruit_scale=-1; obelisk/tasks/development.py). Every earlier starting task can be solved
 # from its first observation, so no imagined trial ever paid; a twin can be told from its
 # food task only by tasting, which an imagined trial does for free (the positive control,
 # scripts/thinking_control.py, learnt this). 19 tasks x 10 replicas.
