@@ -19,8 +19,9 @@ from obelisk.train.agent import AgentTrainer
 from obelisk.worldmodel.checkpoint import save_worldmodel
 from obelisk.worldmodel.nets import WorldModel
 
+from conftest import compose_config as _compose
 from conftest import run_py
-from test_config import SMOKE, _compose
+from test_config import SMOKE
 
 BASE = ["preset=smoke", "logger=none", "thinking=simulator"]
 EVAL, TRAIN = ["stage=evaluate", *BASE], ["stage=train_agent", *BASE]

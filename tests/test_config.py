@@ -6,7 +6,6 @@ import os
 
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
 from hydra.conf import HydraConf
 from hydra.core.hydra_config import HydraConfig
 from hydra.utils import instantiate
@@ -24,21 +23,16 @@ from obelisk.checkpoint import CheckpointError
 from obelisk.worldmodel.checkpoint import load_worldmodel, save_worldmodel
 from obelisk.worldmodel.nets import WorldModel
 
-from conftest import CONF, run_py
+from conftest import compose_config, run_py
 
 SMOKE = ["preset=smoke", "logger=csv", "thinking=simulator"]
 STAGES = "train_agent, train_worldmodel, evaluate, watch, all, benchmark"
 
 
-def _compose(*overrides, hydra=False):
-    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        return compose("config", overrides=list(overrides), return_hydra_config=hydra)
-
-
 def error_of(*overrides) -> str:
     """The one-line message that composing and validating ``overrides`` fails with."""
     try:
-        validate(_compose(*SMOKE, "run_dir=unused", *overrides))
+        validate(compose_config(*SMOKE, "run_dir=unused", *overrides))
     except EXPECTED_ERRORS as err:
         return one_line(err)
     raise AssertionError(f"{overrides} was accepted")
@@ -56,15 +50,7 @@ SHIPPED = [[], ["preset=cpu"], ["preset=paper"], ["preset=smoke"], ["curriculum=
 
 @pytest.mark.parametrize("overrides", SHIPPED, ids=[" ".join(o) or "default" for o in SHIPPED])
 def test_the_shipped_configs_validate(overrides):
-    validate(_compose("run_dir=unused", *overrides))
-
-
-RECIPES = sorted(name[:-len(".yaml")] for name in os.listdir(os.path.join(CONF, "experiment", "research")))
-
-
-@pytest.mark.parametrize("recipe", RECIPES)
-def test_every_research_recipe_composes_and_validates(recipe):
-    validate(_compose("run_dir=unused", f"experiment=research/{recipe}"))
+    validate(compose_config("run_dir=unused", *overrides))
 
 
 BAD = [  # (overrides, what the one-line message must say)
@@ -116,95 +102,6 @@ BAD = [  # (overrides, what the one-line message must say)
     (["curriculum.baseline=second_trial"], "curriculum.baseline='second_trial' is unknown; "
                                            "choose one of first_trial, blank"),
 ]
-
-
-def test_experiment_layout_pretrains_on_the_layout_starting_set():
-    from obelisk.tasks.development import LAYOUT_STARTING
-    cfg = _compose("run_dir=unused", "experiment=research/layout")
-    assert tuple(cfg.curriculum.starting_tasks) == LAYOUT_STARTING and cfg.stage == "train_agent"
-
-
-def test_experiment_staged_warms_up_without_thinking_on_the_layout_set():
-    from obelisk.tasks.development import LAYOUT_STARTING
-    cfg = _compose("run_dir=unused", "experiment=research/staged")
-    assert tuple(cfg.curriculum.warmup_tasks) == tuple(cfg.curriculum.starting_tasks) == LAYOUT_STARTING
-    assert cfg.curriculum.warmup_thinking == "none" and cfg.thinking.train_mode == "simulator"
-    assert cfg.agent.loss.critic_coeff == 0.01 and cfg.agent.loss.per_task_advantage
-
-
-def test_experiment_zombie_door_is_staged_with_both_zombie_door_tasks_kept():
-    from obelisk.tasks.development import ZOMBIE_DOOR_STARTING
-    cfg = _compose("run_dir=unused", "experiment=research/zombie_door")
-    assert tuple(cfg.curriculum.warmup_tasks) == tuple(cfg.curriculum.starting_tasks) == ZOMBIE_DOOR_STARTING
-    assert cfg.curriculum.keep_starting == len(ZOMBIE_DOOR_STARTING) and cfg.agent.loss.critic_coeff == 0.01
-
-
-def test_experiment_lookalike_keeps_every_task_and_its_twins_are_poison():
-    from obelisk.curriculum import TaskPool
-    from obelisk.tasks.development import LOOKALIKE_STARTING
-    cfg = _compose("run_dir=unused", "experiment=research/lookalike")
-    assert tuple(cfg.curriculum.starting_tasks) == LOOKALIKE_STARTING
-    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(LOOKALIKE_STARTING)
-    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
-    poison = {t.name for t in pool.tasks if t.fruit_scale == -1.0}
-    assert poison == {t.name for t in pool.tasks if t.name.endswith("_poison")} and len(poison) == 6
-
-
-def test_experiment_angel_room_adds_the_angels_room_both_ways_round_to_lookalike():
-    from obelisk.curriculum import TaskPool
-    from obelisk.tasks.development import ANGEL_ROOM_STARTING
-    cfg = _compose("run_dir=unused", "experiment=research/angel_room")
-    assert tuple(cfg.curriculum.starting_tasks) == ANGEL_ROOM_STARTING
-    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(ANGEL_ROOM_STARTING) == 21
-    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
-    assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
-
-
-def test_experiment_angel_room_wide_swaps_the_hideout_map_for_the_wide_ones():
-    from obelisk.curriculum import TaskPool
-    from obelisk.tasks.development import ANGEL_ROOM_STARTING
-    cfg = _compose("run_dir=unused", "experiment=research/angel_room_wide")
-    names = list(cfg.curriculum.starting_tasks)
-    assert set(ANGEL_ROOM_STARTING) - set(names) == {"free_the_angels_here"}
-    assert set(names) - set(ANGEL_ROOM_STARTING) == {"free_the_angels_wide", "free_the_angels_wide_mirror"}
-    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(names) == 22
-    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
-    assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
-
-
-def test_experiment_angel_room_no_hideout_drops_the_hideout_map_only():
-    from obelisk.curriculum import TaskPool
-    from obelisk.tasks.development import ANGEL_ROOM_STARTING
-    cfg = _compose("run_dir=unused", "experiment=research/angel_room_no_hideout")
-    names = list(cfg.curriculum.starting_tasks)
-    assert set(ANGEL_ROOM_STARTING) - set(names) == {"free_the_angels_here"} and set(names) < set(ANGEL_ROOM_STARTING)
-    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(names) == 20
-    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
-    assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
-
-
-def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
-    from obelisk.curriculum import TaskPool
-    from obelisk.tasks.development import LOOKALIKE_STARTING
-    cfg = _compose("run_dir=unused", "experiment=research/cursed")
-    assert tuple(cfg.curriculum.starting_tasks)[:len(LOOKALIKE_STARTING)] == LOOKALIKE_STARTING
-    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(LOOKALIKE_STARTING) + 2
-    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
-    cursed = {t.name for t in pool.tasks if t.angel_kill_scale == -1.0}
-    assert cursed == {"free_the_angels_here_cursed", "angels_kill_zombies_cursed"}
-    assert cfg.agent.loss.imagined_reward_coeff == 0.3
-
-
-@pytest.mark.parametrize("experiment, maps", [("angels_open", "free_the_angels_open"),
-                                              ("angels_wide", "free_the_angels_wide")])
-def test_experiments_angels_open_and_wide_swap_the_sealable_map_for_theirs(experiment, maps):
-    from obelisk.curriculum import TaskPool
-    cfg = _compose("run_dir=unused", f"experiment=research/{experiment}")
-    pool = TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
-    scales = {t.name: t.angel_kill_scale for t in pool.tasks}
-    freeing = {name: scale for name, scale in scales.items() if name.startswith("free_the_angels")}
-    assert freeing == {maps: 1.0, maps + "_mirror": 1.0, maps + "_cursed": -2.0, maps + "_mirror_cursed": -2.0}
-    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(pool.tasks) == 23
 
 
 @pytest.mark.parametrize("overrides, message", BAD, ids=[b[0][0] for b in BAD])
@@ -261,7 +158,7 @@ def test_a_checkpoint_of_another_architecture_is_refused(tmp_path):
         load_agent(wm_path, probe.observation_spec, probe.action_spec)
     assert one_line(err.value) == f"checkpoint {wm_path} is not an Obelisk checkpoint"
     agent_path = str(tmp_path / "agent_training.pt")
-    AgentTrainer(_compose(*SMOKE, f"run_dir={tmp_path}"), agent_path).save()
+    AgentTrainer(compose_config(*SMOKE, f"run_dir={tmp_path}"), agent_path).save()
     with pytest.raises(ValueError, match=f"^{agent_path}: not a world-model checkpoint"):
         load_worldmodel(agent_path)
     assert open(wm_path, "rb").read() == saved
@@ -308,7 +205,7 @@ def test_run_py_truncated_checkpoint_is_refused_and_kept(tmp_path, monkeypatch):
     monkeypatch.setenv("TQDM_DISABLE", "1")  # the stage has started: keep its progress bar off stderr
     run_dir = tmp_path / "run"
     path = run_dir / "agent_training.pt"
-    AgentTrainer(_compose(*SMOKE, f"run_dir={run_dir}"), str(path)).save()
+    AgentTrainer(compose_config(*SMOKE, f"run_dir={run_dir}"), str(path)).save()
     half = path.read_bytes()[: path.stat().st_size // 2]
     path.write_bytes(half)
     result = run_py("stage=train_agent", *SMOKE, f"hydra.run.dir={run_dir}", "resume=true",
@@ -318,10 +215,10 @@ def test_run_py_truncated_checkpoint_is_refused_and_kept(tmp_path, monkeypatch):
     assert not [f for f in _files(run_dir) if ".tmp-" in f or f == "agent.pt"]
 
 
-def test_launcher_configs_compose():
-    joblib = _compose("hydra/launcher=joblib", "hydra.launcher.n_jobs=2", hydra=True).hydra.launcher
+def test_launcher_configscompose_config():
+    joblib = compose_config("hydra/launcher=joblib", "hydra.launcher.n_jobs=2", hydra=True).hydra.launcher
     assert joblib._target_.endswith("JoblibLauncher") and joblib.n_jobs == 2
-    slurm = _compose("hydra/launcher=submitit_slurm", "hydra.launcher.partition=gpu",
+    slurm = compose_config("hydra/launcher=submitit_slurm", "hydra.launcher.partition=gpu",
                      "hydra.launcher.gpus_per_node=1", "hydra.launcher.timeout_min=720",
                      hydra=True).hydra.launcher
     assert slurm._target_.endswith("SlurmLauncher")

@@ -1,0 +1,101 @@
+"""The research recipes (``conf/experiment/research``) compose, validate and hold the starting
+tasks their docs describe; none lets the withheld combination into the pool."""
+
+import os
+
+import pytest
+
+from obelisk.config import validate
+from obelisk.curriculum import TaskPool
+from obelisk.tasks.development import (ANGEL_ROOM_STARTING, LAYOUT_STARTING, LOOKALIKE_STARTING,
+                                       ZOMBIE_DOOR_STARTING)
+
+from conftest import CONF, compose_config
+
+
+def pool_of(cfg) -> TaskPool:
+    """The curriculum's task pool, as the trainer builds it."""
+    return TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
+
+
+RECIPES = sorted(name[:-len(".yaml")] for name in os.listdir(os.path.join(CONF, "experiment", "research")))
+
+
+@pytest.mark.parametrize("recipe", RECIPES)
+def test_every_research_recipe_composes_and_validates(recipe):
+    validate(compose_config("run_dir=unused", f"experiment=research/{recipe}"))
+
+
+def test_experiment_layout_pretrains_on_the_layout_starting_set():
+    cfg = compose_config("run_dir=unused", "experiment=research/layout")
+    assert tuple(cfg.curriculum.starting_tasks) == LAYOUT_STARTING and cfg.stage == "train_agent"
+
+
+def test_experiment_staged_warms_up_without_thinking_on_the_layout_set():
+    cfg = compose_config("run_dir=unused", "experiment=research/staged")
+    assert tuple(cfg.curriculum.warmup_tasks) == tuple(cfg.curriculum.starting_tasks) == LAYOUT_STARTING
+    assert cfg.curriculum.warmup_thinking == "none" and cfg.thinking.train_mode == "simulator"
+    assert cfg.agent.loss.critic_coeff == 0.01 and cfg.agent.loss.per_task_advantage
+
+
+def test_experiment_zombie_door_is_staged_with_both_zombie_door_tasks_kept():
+    cfg = compose_config("run_dir=unused", "experiment=research/zombie_door")
+    assert tuple(cfg.curriculum.warmup_tasks) == tuple(cfg.curriculum.starting_tasks) == ZOMBIE_DOOR_STARTING
+    assert cfg.curriculum.keep_starting == len(ZOMBIE_DOOR_STARTING) and cfg.agent.loss.critic_coeff == 0.01
+
+
+def test_experiment_lookalike_keeps_every_task_and_its_twins_are_poison():
+    cfg = compose_config("run_dir=unused", "experiment=research/lookalike")
+    assert tuple(cfg.curriculum.starting_tasks) == LOOKALIKE_STARTING
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(LOOKALIKE_STARTING)
+    pool = pool_of(cfg)
+    poison = {t.name for t in pool.tasks if t.fruit_scale == -1.0}
+    assert poison == {t.name for t in pool.tasks if t.name.endswith("_poison")} and len(poison) == 6
+
+
+def test_experiment_angel_room_adds_the_angels_room_both_ways_round_to_lookalike():
+    cfg = compose_config("run_dir=unused", "experiment=research/angel_room")
+    assert tuple(cfg.curriculum.starting_tasks) == ANGEL_ROOM_STARTING
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(ANGEL_ROOM_STARTING) == 21
+    pool = pool_of(cfg)
+    assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
+
+
+def test_experiment_angel_room_wide_swaps_the_hideout_map_for_the_wide_ones():
+    cfg = compose_config("run_dir=unused", "experiment=research/angel_room_wide")
+    names = list(cfg.curriculum.starting_tasks)
+    assert set(ANGEL_ROOM_STARTING) - set(names) == {"free_the_angels_here"}
+    assert set(names) - set(ANGEL_ROOM_STARTING) == {"free_the_angels_wide", "free_the_angels_wide_mirror"}
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(names) == 22
+    pool = pool_of(cfg)
+    assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
+
+
+def test_experiment_angel_room_no_hideout_drops_the_hideout_map_only():
+    cfg = compose_config("run_dir=unused", "experiment=research/angel_room_no_hideout")
+    names = list(cfg.curriculum.starting_tasks)
+    assert set(ANGEL_ROOM_STARTING) - set(names) == {"free_the_angels_here"} and set(names) < set(ANGEL_ROOM_STARTING)
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(names) == 20
+    pool = pool_of(cfg)
+    assert not any(t.contains_all(("zombie", "angel", "killer")) for t in pool.tasks)
+
+
+def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
+    cfg = compose_config("run_dir=unused", "experiment=research/cursed")
+    assert tuple(cfg.curriculum.starting_tasks)[:len(LOOKALIKE_STARTING)] == LOOKALIKE_STARTING
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(LOOKALIKE_STARTING) + 2
+    pool = pool_of(cfg)
+    cursed = {t.name for t in pool.tasks if t.angel_kill_scale == -1.0}
+    assert cursed == {"free_the_angels_here_cursed", "angels_kill_zombies_cursed"}
+    assert cfg.agent.loss.imagined_reward_coeff == 0.3
+
+
+@pytest.mark.parametrize("experiment, maps", [("angels_open", "free_the_angels_open"),
+                                              ("angels_wide", "free_the_angels_wide")])
+def test_experiments_angels_open_and_wide_swap_the_sealable_map_for_theirs(experiment, maps):
+    cfg = compose_config("run_dir=unused", f"experiment=research/{experiment}")
+    pool = pool_of(cfg)
+    scales = {t.name: t.angel_kill_scale for t in pool.tasks}
+    freeing = {name: scale for name, scale in scales.items() if name.startswith("free_the_angels")}
+    assert freeing == {maps: 1.0, maps + "_mirror": 1.0, maps + "_cursed": -2.0, maps + "_mirror_cursed": -2.0}
+    assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(pool.tasks) == 23
