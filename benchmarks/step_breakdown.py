@@ -17,6 +17,7 @@ printed is one JSON object.
 import argparse
 import json
 import os
+import tempfile
 import time
 
 import torch
@@ -121,10 +122,11 @@ def main():
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
+    scratch = tempfile.mkdtemp(prefix="obelisk-bench-")  # a run directory nothing is kept in
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
         cfg = compose("config", overrides=[f"preset={args.preset}", "thinking=simulator",
-                                           "logger=none", "run_dir=/tmp/obelisk-bench"])
-    trainer = AgentTrainer(cfg, "/tmp/obelisk-bench/unused.pt")
+                                           "logger=none", f"run_dir={scratch}"])
+    trainer = AgentTrainer(cfg, os.path.join(scratch, "unused.pt"))
     batch = trainer.pool.n_tasks * trainer.pool.replicas
     rows = layers(trainer, args.rounds)
     print(f"batch {batch}, hidden {trainer.agent.hidden_size}, {args.threads} threads, "

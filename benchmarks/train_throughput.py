@@ -22,6 +22,7 @@ import argparse
 import json
 import os
 import statistics
+import tempfile
 import time
 
 import torch
@@ -133,10 +134,11 @@ def main():
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
+    scratch = tempfile.mkdtemp(prefix="obelisk-bench-")  # a run directory nothing is kept in
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
         cfg = compose("config", overrides=[f"preset={args.preset}", "thinking=simulator",
-                                           "logger=none", "run_dir=/tmp/obelisk-bench"])
-    trainer = AgentTrainer(cfg, "/tmp/obelisk-bench/unused.pt")
+                                           "logger=none", f"run_dir={scratch}"])
+    trainer = AgentTrainer(cfg, os.path.join(scratch, "unused.pt"))
     agent, batch = trainer.agent, trainer.pool.n_tasks * trainer.pool.replicas
     steps = cfg.thinking.trial_steps * (cfg.thinking.n_thinking_trials + 1)
     iterations = interleaved(trainer, args.iterations)

@@ -15,6 +15,7 @@ net; last, one JSON line. The critic's share was ~460x the policy's on the layou
 import argparse
 import json
 import os
+import tempfile
 
 import torch
 from hydra import compose, initialize_config_dir
@@ -51,9 +52,10 @@ def main() -> None:
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
+    scratch = tempfile.mkdtemp(prefix="gradient-shares-")  # a run directory nothing is kept in
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("config", overrides=["logger=none", "run_dir=/tmp/gradient_shares", *args.overrides])
-    trainer = AgentTrainer(cfg, args.agent or "/tmp/gradient_shares/none.pt")
+        cfg = compose("config", overrides=["logger=none", f"run_dir={scratch}", *args.overrides])
+    trainer = AgentTrainer(cfg, args.agent or os.path.join(scratch, "none.pt"))
     if args.agent:
         state = load_checkpoint(args.agent, "agent_training", trainer.signature())
         trainer.agent.load_state_dict(state["agent"])

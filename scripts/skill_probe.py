@@ -42,7 +42,8 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--agent", default=None, help="evaluate this agent checkpoint instead of training")
     parser.add_argument("--task", default=None, help="pre-train on this starting task only (tiled)")
-    parser.add_argument("--out", default="/tmp/skill_probe", help="run directory (checkpoint, agent)")
+    parser.add_argument("--out", default=os.path.join("outputs", "skill_probe"),
+                        help="run directory (checkpoint, agent)")
     parser.add_argument("--blank", action="store_true",
                         help="score with blank imagined observations (what thinking is worth: compare)")
     parser.add_argument("--mirror", action="store_true",
