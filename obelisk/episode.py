@@ -72,6 +72,7 @@ def label(thinking: ThinkingConfig) -> str:
     """A short name of how ``thinking`` thinks, for tables: ``simulator+blank``, ``simulator+plan:kill``."""
     probes = thinking.probes
     return (thinking.mode + ("+blank" if thinking.blank else "") + ("+decoy" if probes.decoy else "")
+            + ("" if thinking.reveal_real_trial else "+unrevealed")
             + (f"+plan:{probes.plan}" if probes.plan else "")
             + (f"+hide:{','.join(probes.hide)}" if probes.hide else ""))
 

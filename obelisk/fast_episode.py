@@ -65,13 +65,15 @@ class StepInputs:
     def __init__(self, think: ThinkingEnv, n_steps: int):
         device, total, ts = think.device, think.total_steps, think.trial_steps
         self.blank, self.n_thinking = think.blank_imagination, think.n_thinking
+        real_start = self.n_thinking * ts
         rows = torch.zeros(C.N_ACTIONS + 1, C.OBS_SIZE - FIELDS.start, device=device)
         rows[torch.arange(C.N_ACTIONS), FIELD(C.PREV_ACTION.start) + torch.arange(C.N_ACTIONS)] = 1.0
         self.action_rows = rows  # row NO_ACTION: before the first action
         steps = torch.zeros(n_steps, C.OBS_SIZE - FIELDS.start)
-        for t in range(n_steps):
-            steps[t, FIELD(C.TIME_FRACTION)] = t / total
-            steps[t, FIELD(C.LAST_TRIAL)] = float(not self.thinks(t, ts))
+        for t in range(n_steps):  # the step the agent is shown, as ThinkingEnv.shown_step
+            shown = t if think.reveal_real_trial or not self.thinks(t, ts) else real_start + t % ts
+            steps[t, FIELD(C.TIME_FRACTION)] = shown / total
+            steps[t, FIELD(C.LAST_TRIAL)] = float(shown >= real_start)
             steps[t, FIELD(C.END_OF_TRIAL)] = float(t % ts == ts - 1)
         self.step_rows = steps.to(device)
         self.trial_steps = ts

@@ -126,6 +126,9 @@ class ThinkingConfig:
     rewards: Dict[str, Optional[float]] = field(
         default_factory=lambda: {f.name: None for f in fields(RewardsConfig)})
     blank: bool = False  # imagined trials show all-zero observations (a control)
+    # The agent input tells imagined from real trials (the last-trial flag, the time of episode),
+    # as in the paper; false: each imagined trial is shown as the real trial's same step.
+    reveal_real_trial: bool = True
     # World-model thinking: D's output to bits. moves (not in the paper): each imagined character
     # steps as D expects, by the simulator's move rule; threshold: bits above 0.5 (the paper).
     binarise: str = "moves"

@@ -68,6 +68,9 @@ class ThinkingEnv(EnvBase):
         shadow: a simulator copy replaying the imagined actions for ground truth; built
             automatically when the imagination is not a simulator with the real rewards.
         blank_imagination: show all-zero observations while thinking (a control).
+        reveal_real_trial: the agent input tells the imagined trials from the real one (the
+            last-trial flag and the time of episode); False shows every imagined trial as the real
+            trial's same step, so only memory tells them apart.
 
     Two hooks let a subclass change what is imagined (``obelisk.research.probes``):
     ``imagined_start`` (the world each imagined trial starts from) and ``shown_while_thinking``
@@ -78,13 +81,14 @@ class ThinkingEnv(EnvBase):
 
     def __init__(self, real: GridWorldEnv, imagination: EnvBase | None = None,
                  n_thinking_trials: int = 3, trial_steps: int = 30,
-                 shadow: GridWorldEnv | None | bool = True, blank_imagination: bool = False):
+                 shadow: GridWorldEnv | None | bool = True, blank_imagination: bool = False,
+                 reveal_real_trial: bool = True):
         super().__init__(device=real.device, batch_size=real.batch_size)
         self.real, self.imagination = real, imagination
         self.n_thinking = n_thinking_trials if imagination is not None else 0
         self.n_trials = self.n_thinking + 1
         self.trial_steps, self.total_steps = trial_steps, self.n_trials * trial_steps
-        self.blank_imagination = blank_imagination
+        self.blank_imagination, self.reveal_real_trial = blank_imagination, reveal_real_trial
         if self.n_thinking and imagination.batch_size != real.batch_size:
             raise ValueError(f"imagination batch {tuple(imagination.batch_size)} != real batch "
                              f"{tuple(real.batch_size)}")
@@ -130,6 +134,12 @@ class ThinkingEnv(EnvBase):
 
     def thinking(self) -> bool:
         return self.trial() < self.n_thinking
+
+    def shown_step(self) -> int:
+        """The step of the episode the agent is told it is at (``reveal_real_trial``)."""
+        if self.reveal_real_trial or not self.thinking():
+            return self._t
+        return self.n_thinking * self.trial_steps + self._t % self.trial_steps
 
     def imagined_start(self) -> TensorDictBase:
         """The world each imagined trial starts from: the real env's initial state."""
@@ -219,8 +229,8 @@ class ThinkingEnv(EnvBase):
             obs = self.shown_while_thinking(obs)
         obs[:, C.PREV_REWARD] = perceived.view(-1)
         obs[:, C.PREV_ACTION] = 0.0 if action is None else action.float()
-        obs[:, C.TIME_FRACTION] = self._t / self.total_steps
-        obs[:, C.LAST_TRIAL] = float(not self.thinking())
+        obs[:, C.TIME_FRACTION] = self.shown_step() / self.total_steps
+        obs[:, C.LAST_TRIAL] = float(self.shown_step() >= self.n_thinking * self.trial_steps)
         obs[:, C.END_OF_TRIAL] = float(self._t % self.trial_steps == self.trial_steps - 1)
         done = torch.full((*self.batch_size, 1), self._t >= self.total_steps, device=self.device)
         out = {"observation": obs, "binary_obs": obs[:, :C.BINARY_SIZE],
@@ -273,4 +283,5 @@ def make_thinking_env(real: GridWorldEnv, thinking: ThinkingConfig, seed: int, w
     if not thinking.thinks:
         return ThinkingEnv(real, None, 0, thinking.trial_steps)
     return ThinkingEnv(real, imagination_for(real, thinking, seed, worldmodel), thinking.n_thinking_trials,
-                       thinking.trial_steps, blank_imagination=thinking.blank)
+                       thinking.trial_steps, blank_imagination=thinking.blank,
+                       reveal_real_trial=thinking.reveal_real_trial)

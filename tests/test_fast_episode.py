@@ -21,7 +21,8 @@ def thinking(mode: str) -> ThinkingEnv:
     if mode == "none":
         return ThinkingEnv(real, None, 0, trial_steps=30)
     rewards = {"zombie_killed_by_angel": -4.0} if mode == "shadow" else None
-    return ThinkingEnv(real, simulator_like(real, seed=1, rewards=rewards), blank_imagination=mode == "blank")
+    return ThinkingEnv(real, simulator_like(real, seed=1, rewards=rewards), blank_imagination=mode == "blank",
+                       reveal_real_trial=mode != "unrevealed")
 
 
 def episodes(mode: str, agent, grad: bool = False):
@@ -35,9 +36,10 @@ def episodes(mode: str, agent, grad: bool = False):
     return out
 
 
-@pytest.mark.parametrize("mode", ["simulator", "none", "blank", "shadow"])
+@pytest.mark.parametrize("mode", ["simulator", "none", "blank", "shadow", "unrevealed"])
 def test_the_fast_episode_is_play_episodes_bit_for_bit(mode):
-    """Simulator thinking, none, the blank control, a shadow replaying other imagined rewards."""
+    """Simulator thinking, none, the blank control, a shadow replaying other imagined rewards, and
+    imagined trials shown as the real one."""
     env = thinking(mode)
     torch.manual_seed(0)
     agent = LSTMActorCritic(env.observation_spec, env.action_spec, hidden_size=32, sparse_input=False)

@@ -74,6 +74,22 @@ def test_flags_and_time_fraction():
     assert (obs[:, 829:] == 0).all()
 
 
+def test_unrevealed_imagined_trials_show_the_real_trials_flag_and_time_and_nothing_else_changes():
+    def play(reveal):
+        torch.manual_seed(0)  # the random policy's actions
+        thinking = ThinkingConfig(mode="simulator", reveal_real_trial=reveal)
+        return _rollout(make_thinking_env(GridWorldEnv([test_task()], replicas=2, seed=0), thinking, seed=0))
+    plain, disguised = play(True), play(False)
+    obs = disguised["observation"][0]
+    assert obs[:, C.TIME_FRACTION].tolist() == pytest.approx([(90 + t % 30) / 120 for t in range(120)])
+    assert (obs[:, C.LAST_TRIAL] == 1).all() and (plain["observation"][0, :90, C.LAST_TRIAL] == 0).all()
+    flags = [C.TIME_FRACTION, C.LAST_TRIAL]
+    kept = [i for i in range(C.OBS_SIZE) if i not in flags]
+    torch.testing.assert_close(disguised["observation"][..., kept], plain["observation"][..., kept])
+    torch.testing.assert_close(disguised["observation"][:, 90:], plain["observation"][:, 90:])
+    torch.testing.assert_close(disguised["next", "trial_return"], plain["next", "trial_return"])
+
+
 def test_only_the_real_trial_rewards_and_trials_are_summed():
     real = GridWorldEnv([test_task()], replicas=4, seed=0)
     rollout = _rollout(ThinkingEnv(real, simulator_like(real, seed=1)))

@@ -68,4 +68,5 @@ def probed_thinking_env(real: GridWorldEnv, thinking: ThinkingConfig, seed: int,
         imagination = imagination_for(real, thinking, seed)
     return ProbedThinkingEnv(real, imagination, thinking.n_thinking_trials, thinking.trial_steps,
                              blank_imagination=thinking.blank, decoy_shift=decoy_shift if probes.decoy else 0,
-                             hidden_codes=[C.CODE_OF[name] for name in probes.hide])
+                             hidden_codes=[C.CODE_OF[name] for name in probes.hide],
+                             reveal_real_trial=thinking.reveal_real_trial)
