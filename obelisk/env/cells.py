@@ -27,6 +27,9 @@ Agent input (``observation``, the paper's 837), float32:
 ``828``               1      end-of-trial flag (1 on the observation before a trial's last action)
 ``[829, 837)``        8      unused, always 0 (the paper's "unused inputs")
 ====================  =====  ==============================================
+
+With ``thinking.reveal_real_trial=false``, the imagined trials show the time fraction and the
+last-trial flag of the real trial's same step (``obelisk.thinking.ThinkingEnv.shown_step``).
 """
 
 
