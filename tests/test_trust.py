@@ -10,7 +10,7 @@ import torch
 from omegaconf import OmegaConf
 from tqdm import tqdm
 
-from obelisk.checkpoint import load_checkpoint
+from obelisk.checkpoint import load_checkpoint, safe_load, save_checkpoint
 from obelisk.train.agent import AgentTrainer, train_agent
 from obelisk.train.logging import RunLogger
 from obelisk.train.resume import prepare
@@ -54,6 +54,17 @@ def test_a_resume_with_other_settings_is_refused_unless_accepted_then_recorded(s
     resumed.save()
     saved = load_checkpoint(str(tmp_path / "agent_training.pt"), "agent_training")
     assert saved["config"]["agent"]["optim"]["lr"] == 0.01  # the next resume compares with these
+
+
+def test_a_setting_newer_than_the_checkpoint_resumes_at_its_default_only(smoke_cfg, tmp_path):
+    trainer = _first_leg(smoke_cfg, tmp_path)
+    path = str(tmp_path / "agent_training.pt")
+    data = safe_load(path)
+    del data["payload"]["config"]["thinking"]["reveal_real_trial"]  # as written before the option existed
+    save_checkpoint(path, data["payload"], kind=data["kind"], signature=trainer.signature())
+    prepare(smoke_cfg("stage=train_agent", "resume=true"))  # the default is how it ran then
+    with pytest.raises(ValueError, match=r"thinking\.reveal_real_trial '\(absent\)' -> False"):
+        prepare(smoke_cfg("stage=train_agent", "resume=true", "thinking.reveal_real_trial=false"))
 
 
 def test_a_non_finite_gradient_stops_before_the_optimiser_steps(smoke_cfg, tmp_path, monkeypatch):

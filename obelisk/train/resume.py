@@ -38,18 +38,32 @@ def _flat(node: Any, prefix: str = "") -> Iterator[tuple[str, Any]]:
         yield prefix[:-1], node
 
 
-def differences(old: dict, new: dict) -> dict[str, tuple]:
+def schema_defaults() -> dict:
+    """Every typed key's default (``obelisk.schema.ObeliskConfig``), as dotted keys."""
+    from obelisk.schema import ObeliskConfig
+
+    return dict(_flat(OmegaConf.to_container(OmegaConf.structured(ObeliskConfig))))
+
+
+def differences(old: dict, new: dict, defaults: dict | None = None) -> dict[str, tuple]:
     """``{key: (old value, new value)}`` for every dotted key that differs, outside ``FREE``.
+
+    A key the old settings lack and the new hold at its default in ``defaults`` is no difference:
+    the option came after the checkpoint, and its default is how the code behaved before it.
 
     >>> differences({"seed": 0, "train": {"episodes": 4, "log_every": 1}},
     ...             {"seed": 1, "train": {"episodes": 8, "log_every": 1}, "extra": True})
     {'extra': ('(absent)', True), 'seed': (0, 1)}
+    >>> differences({"seed": 0}, {"seed": 0, "extra": True}, defaults={"extra": True})
+    {}
     """
-    before, after = dict(_flat(old)), dict(_flat(new))
+    before, after, defaults = dict(_flat(old)), dict(_flat(new)), defaults or {}
+    added_at_default = {key for key in after.keys() - before.keys() if key in defaults
+                        and defaults[key] == after[key]}
     return {key: (before.get(key, ABSENT), after.get(key, ABSENT))
             for key in sorted(before.keys() | after.keys())
             if not any(key == f or key.startswith(f + ".") for f in FREE)
-            and before.get(key, ABSENT) != after.get(key, ABSENT)}
+            and before.get(key, ABSENT) != after.get(key, ABSENT) and key not in added_at_default}
 
 
 def _listed(changes: dict) -> str:
@@ -81,7 +95,7 @@ def prepare(cfg: DictConfig) -> None:
                              "set resume_accept_changes=true to resume it with these")
         changes = {"(settings)": (ABSENT, "this run's")}
     else:
-        changes = differences(payload["config"], settings(cfg))
+        changes = differences(payload["config"], settings(cfg), schema_defaults())
     if "agent.optim._target_" in changes:
         old, new = changes["agent.optim._target_"]
         raise ValueError(f"resume: agent.optim._target_ {old!r} -> {new!r}: a resumed optimiser keeps its kind "
