@@ -13,7 +13,11 @@
 Actions are drawn before timing (a pool of random one-hot batches, cycled). The machine
 may be shared, so (a) and (b) alternate over ``--rounds`` rounds and each reports its
 best round (wall clock); ``envbase_overhead`` is rules speed / env speed from the same
-process. The CPU column (process time per step, all threads) and the load average show
+process. Each path is timed twice in the same process: first with glibc's default malloc,
+which unmaps a freed 16.7 MB observation so that the next step faults its pages in again,
+then after ``obelisk.memory.keep_freed_blocks()`` (what ``run.py`` does).
+``kept_blocks_speedup`` is the env's ratio of the two; the other fields are the kept-blocks
+figures. The CPU column (process time per step, all threads) and the load average show
 contention: on a busy 2-core machine a 2-thread run waits for its second thread at every
 parallel op, so wall time far exceeds CPU time / threads.
 The last line printed is one JSON object.
@@ -34,6 +38,7 @@ from obelisk.env import cells as C
 from obelisk.env.gridworld import action_index, observe
 from obelisk.env.reference import RefWorld
 from obelisk.env.reference import step as reference_step
+from obelisk.memory import keep_freed_blocks
 from obelisk.tasks import test_task
 
 
@@ -86,6 +91,15 @@ def time_reference(steps: int) -> float:
     return (time.perf_counter() - start) / steps
 
 
+def best_rounds(runs: dict, rounds: int) -> dict:
+    """Each run's best (wall, cpu) seconds per step over ``rounds`` alternating rounds."""
+    best = {name: (1e9, 1e9) for name in runs}
+    for _ in range(rounds):
+        for name, run in runs.items():
+            best[name] = min(best[name], run())
+    return best
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--batch", type=int, default=5000)
@@ -104,25 +118,29 @@ def main() -> None:
     runs = {"rules": lambda: time_rules(env, actions, args.steps),
             "env": lambda: time_env(env, actions, args.steps),
             "env+step_mdp": lambda: time_env(env, actions, args.steps, True)}
-    best = {name: (1e9, 1e9) for name in runs}
-    for _ in range(args.rounds):
-        for name, run in runs.items():
-            best[name] = min(best[name], run())
+    # glibc's own behaviour first: once set, its mmap threshold no longer adapts.
+    default = best_rounds({f"{name} (default malloc)": run for name, run in runs.items() if name != "env+step_mdp"},
+                          args.rounds)
+    kept = keep_freed_blocks()
+    best = {**best_rounds(runs, args.rounds), **default}
     best["reference"] = (time_reference(args.reference_steps),) * 2
     speed = {name: args.batch / wall for name, (wall, _) in best.items()}
     speed["reference"] = 1.0 / best["reference"][0]
     load = (load_before, os.getloadavg()[0])
     print(f"batch {args.batch}, {args.threads} threads, best of {args.rounds} rounds of "
-          f"{args.steps} steps, load average {load[0]:.2f} -> {load[1]:.2f} on {os.cpu_count()} CPUs")
-    print(f"{'path':<14}{'ms/step':>10}{'cpu ms/step':>13}{'env-steps/s':>15}")
+          f"{args.steps} steps, load average {load[0]:.2f} -> {load[1]:.2f} on {os.cpu_count()} CPUs; "
+          f"freed blocks kept (obelisk.memory, as run.py): {kept}")
+    print(f"{'path':<24}{'ms/step':>10}{'cpu ms/step':>13}{'env-steps/s':>15}")
     for name, (wall, cpu) in best.items():
-        print(f"{name:<14}{wall * 1e3:>10.3f}{cpu * 1e3:>13.3f}{speed[name]:>15,.0f}")
+        print(f"{name:<24}{wall * 1e3:>10.3f}{cpu * 1e3:>13.3f}{speed[name]:>15,.0f}")
     result = {"batch": args.batch, "threads": args.threads,
               "rules_steps_per_s": round(speed["rules"]), "env_steps_per_s": round(speed["env"]),
               "env_step_mdp_steps_per_s": round(speed["env+step_mdp"]),
               "reference_steps_per_s": round(speed["reference"]),
               "envbase_overhead": round(best["env"][0] / best["rules"][0], 3),
               "env_vs_reference": round(speed["env"] / speed["reference"], 1),
+              "env_default_malloc_steps_per_s": round(speed["env (default malloc)"]),
+              "kept_blocks_speedup": round(speed["env"] / speed["env (default malloc)"], 3),
               "load_average": [round(x, 2) for x in load]}
     print(json.dumps(result))
 

@@ -14,6 +14,7 @@ sparse product over a recorded episode's (sparse) observations, the network as t
 (``overhead_vs_sparse_network``). The breakdown says where the rest goes, and what the LSTM
 kernel of the dense pass changes (PyTorch's own against oneDNN's, PyTorch's CPU default).
 ``policy_alone_s``: the plain policy's 120 sequential steps on a recorded episode, without the env.
+Like ``run.py``, it first calls ``obelisk.memory.keep_freed_blocks()``.
 
     python benchmarks/train_throughput.py [--preset cpu] [--iterations 3] [--threads 2]
 """
@@ -31,6 +32,7 @@ from hydra import compose, initialize_config_dir
 import obelisk.schema  # noqa: F401  (registers the config schema)
 from obelisk.train.agent import AgentTrainer
 from obelisk.episode import play, play_episode
+from obelisk.memory import keep_freed_blocks
 
 CONF = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "conf")
 
@@ -134,6 +136,7 @@ def main():
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
+    keep_freed_blocks()  # as run.py: every variant and the bare network reuse freed pages
     scratch = tempfile.mkdtemp(prefix="obelisk-bench-")  # a run directory nothing is kept in
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
         cfg = compose("config", overrides=[f"preset={args.preset}", "thinking=simulator",

@@ -7,6 +7,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from obelisk.config import make_run_dir, validate
+from obelisk.memory import keep_freed_blocks
 from obelisk.provenance import code_commit
 from obelisk.train.logging import RunLogger, progress_bar
 from obelisk.train.resume import prepare
@@ -123,6 +124,7 @@ def run_stage(cfg: DictConfig) -> dict:
     import torch  # here: a bad input fails before torch and TorchRL load
 
     torch.set_num_threads(max(1, min(torch.get_num_threads(), os.cpu_count() or 1)))
+    keep_freed_blocks()  # fresh batch-sized tensors each step reuse warm pages (obelisk.memory)
     logger = make_logger(cfg)
     try:
         if cfg.stage not in HANDLERS:

@@ -8,6 +8,11 @@
 >>> td = env.rand_step(td)
 >>> td["next", "reward"].shape
 torch.Size([2, 1])
+
+Each step returns a fresh observation (16.7 MB at batch 5000). Under glibc's default malloc a
+block that large is given back to the system when freed and faulted in again at the next step;
+``obelisk.memory.keep_freed_blocks()``, which ``run.py`` calls, keeps it (outside ``run.py``,
+call it once before stepping large batches).
 """
 
 from collections.abc import Sequence
