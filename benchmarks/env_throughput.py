@@ -17,9 +17,10 @@ process. Each path is timed twice in the same process: first with glibc's defaul
 which unmaps a freed 16.7 MB observation so that the next step faults its pages in again,
 then after ``obelisk.memory.keep_freed_blocks()`` (what ``run.py`` does).
 ``kept_blocks_speedup`` is the env's ratio of the two; the other fields are the kept-blocks
-figures. The CPU column (process time per step, all threads) and the load average show
-contention: on a busy 2-core machine a 2-thread run waits for its second thread at every
-parallel op, so wall time far exceeds CPU time / threads.
+figures. The faults column counts minor page faults per step, over all rounds. The CPU column
+(process time per step, all threads) and the load average show contention: on a busy 2-core
+machine a 2-thread run waits for its second thread at every parallel op, so wall time far
+exceeds CPU time / threads.
 The last line printed is one JSON object.
 """
 
@@ -27,6 +28,7 @@ import argparse
 import json
 import os
 import random
+import resource
 import time
 
 import torch
@@ -91,13 +93,20 @@ def time_reference(steps: int) -> float:
     return (time.perf_counter() - start) / steps
 
 
-def best_rounds(runs: dict, rounds: int) -> dict:
-    """Each run's best (wall, cpu) seconds per step over ``rounds`` alternating rounds."""
-    best = {name: (1e9, 1e9) for name in runs}
+def minor_faults() -> int:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+
+
+def best_rounds(runs: dict, rounds: int, steps: int) -> tuple[dict, dict]:
+    """Each run's best (wall, cpu) seconds per step over ``rounds`` alternating rounds, and its
+    minor page faults per step over all of them."""
+    best, faults = {name: (1e9, 1e9) for name in runs}, dict.fromkeys(runs, 0)
     for _ in range(rounds):
         for name, run in runs.items():
+            before = minor_faults()
             best[name] = min(best[name], run())
-    return best
+            faults[name] += minor_faults() - before
+    return best, {name: count / (rounds * steps) for name, count in faults.items()}
 
 
 def main() -> None:
@@ -119,10 +128,11 @@ def main() -> None:
             "env": lambda: time_env(env, actions, args.steps),
             "env+step_mdp": lambda: time_env(env, actions, args.steps, True)}
     # glibc's own behaviour first: once set, its mmap threshold no longer adapts.
-    default = best_rounds({f"{name} (default malloc)": run for name, run in runs.items() if name != "env+step_mdp"},
-                          args.rounds)
+    default, default_faults = best_rounds({f"{name} (default malloc)": run for name, run in runs.items()
+                                           if name != "env+step_mdp"}, args.rounds, args.steps)
     kept = keep_freed_blocks()
-    best = {**best_rounds(runs, args.rounds), **default}
+    best, faults = best_rounds(runs, args.rounds, args.steps)
+    best, faults = {**best, **default}, {**faults, **default_faults}
     best["reference"] = (time_reference(args.reference_steps),) * 2
     speed = {name: args.batch / wall for name, (wall, _) in best.items()}
     speed["reference"] = 1.0 / best["reference"][0]
@@ -130,9 +140,10 @@ def main() -> None:
     print(f"batch {args.batch}, {args.threads} threads, best of {args.rounds} rounds of "
           f"{args.steps} steps, load average {load[0]:.2f} -> {load[1]:.2f} on {os.cpu_count()} CPUs; "
           f"freed blocks kept (obelisk.memory, as run.py): {kept}")
-    print(f"{'path':<24}{'ms/step':>10}{'cpu ms/step':>13}{'env-steps/s':>15}")
+    print(f"{'path':<24}{'ms/step':>10}{'cpu ms/step':>13}{'env-steps/s':>15}{'faults/step':>13}")
     for name, (wall, cpu) in best.items():
-        print(f"{name:<24}{wall * 1e3:>10.3f}{cpu * 1e3:>13.3f}{speed[name]:>15,.0f}")
+        fault_column = f"{faults[name]:>13,.0f}" if name in faults else ""
+        print(f"{name:<24}{wall * 1e3:>10.3f}{cpu * 1e3:>13.3f}{speed[name]:>15,.0f}{fault_column}")
     result = {"batch": args.batch, "threads": args.threads,
               "rules_steps_per_s": round(speed["rules"]), "env_steps_per_s": round(speed["env"]),
               "env_step_mdp_steps_per_s": round(speed["env+step_mdp"]),
@@ -141,6 +152,8 @@ def main() -> None:
               "env_vs_reference": round(speed["env"] / speed["reference"], 1),
               "env_default_malloc_steps_per_s": round(speed["env (default malloc)"]),
               "kept_blocks_speedup": round(speed["env"] / speed["env (default malloc)"], 3),
+              "env_faults_per_step": round(faults["env"]), "env_default_malloc_faults_per_step":
+              round(faults["env (default malloc)"]),
               "load_average": [round(x, 2) for x in load]}
     print(json.dumps(result))
 

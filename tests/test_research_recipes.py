@@ -8,7 +8,8 @@ import pytest
 from obelisk.config import validate
 from obelisk.curriculum import TaskPool
 from obelisk.tasks.development import (ANGEL_ROOM_STARTING, LAYOUT_STARTING, LOOKALIKE_STARTING,
-                                       ZOMBIE_DOOR_STARTING)
+                                       PAPER_POISON_TWINS, POISON, ZOMBIE_DOOR_STARTING, is_test_derived)
+from obelisk.tasks.library import DEFAULT_STARTING
 
 from conftest import CONF, compose_config
 
@@ -99,3 +100,17 @@ def test_experiments_angels_open_and_wide_swap_the_sealable_map_for_theirs(exper
     freeing = {name: scale for name, scale in scales.items() if name.startswith("free_the_angels")}
     assert freeing == {maps: 1.0, maps + "_mirror": 1.0, maps + "_cursed": -2.0, maps + "_mirror_cursed": -2.0}
     assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(pool.tasks) == 23
+
+
+def test_experiment_twins_adds_look_alike_twins_of_the_papers_own_tasks_none_test_derived():
+    cfg = compose_config("run_dir=unused", "experiment=research/twins")
+    names = tuple(cfg.curriculum.starting_tasks)
+    twins = tuple(name + POISON for name in PAPER_POISON_TWINS) + ("angels_kill_zombies_cursed",)
+    assert names == DEFAULT_STARTING + twins and cfg.curriculum.keep_starting == len(names) == 14
+    assert not any(is_test_derived(name) for name in names)
+    tasks = {t.name: t for t in pool_of(cfg).tasks}
+    for twin in twins:  # the same map as its task, and only the twin's one reward changed
+        task = tasks[twin.rsplit("_", 1)[0]]
+        assert tasks[twin].rows == task.rows and tasks[twin] != task
+    assert tasks["angels_kill_zombies_cursed"].angel_kill_scale == -1.0
+    assert {name for name, t in tasks.items() if t.fruit_scale == -1.0} == set(twins[:3])

@@ -202,10 +202,13 @@ ZOMBIE_DOOR_STARTING = LAYOUT_STARTING + ("dig_the_door_zombies", "dig_the_door_
 # tasting tells them apart, and an imagined trial tastes for free: dig in imagination, then
 # dig for real only where the imagined fruit paid. In ``dig_or_kill`` and the zombie tasks
 # the choice cannot wait for a real taste: the one killer digs the door or kills a zombie.
-POISON_TWINS = ("dig_ahead", "dig_the_door_near", "dig_the_door", "dig_or_kill",
-                "dig_the_door_zombies", "dig_the_door_zombies_mirror")
+LOOKALIKE_TWINS = ("dig_ahead", "dig_the_door_near", "dig_the_door", "dig_or_kill",
+                   "dig_the_door_zombies", "dig_the_door_zombies_mirror")
+# The paper's own starting tasks with fruit (``experiment=research/twins``: none is test-derived).
+PAPER_POISON_TWINS = ("dig_to_trees", "fruit_trees", "dig_or_kill")
+POISON_TWINS = LOOKALIKE_TWINS + PAPER_POISON_TWINS[:2]
 POISON = "_poison"
-LOOKALIKE_STARTING = ZOMBIE_DOOR_STARTING + ("dig_or_kill",) + tuple(name + POISON for name in POISON_TWINS)
+LOOKALIKE_STARTING = ZOMBIE_DOOR_STARTING + ("dig_or_kill",) + tuple(name + POISON for name in LOOKALIKE_TWINS)
 
 # The test task's map without its zombies, its killer digging into the angels' room
 # for the fruit there, both ways round (``experiment=research/angel_room``).
