@@ -16,7 +16,7 @@ uint8 vector, masks are uint8 0/1 (on CPU, uint8 arithmetic runs ~10x faster tha
 bool results of scalar compares or ``torch.where``), neighbours are offset views of
 a zero-padded copy compared with per-direction tables that fold in the grid's edges,
 the agent's action is one lookup in a table of its (action kind, carried block,
-target cell) cases (``obelisk.env.tables``), per-env counts are BLAS gemvs, and few
+target cell) cases (``obelisk.env.tables``), the agent is found with a BLAS gemv, and few
 intermediates are allocated. ``benchmarks/env_throughput.py`` measures it.
 """
 
@@ -108,9 +108,9 @@ def padded_empty(n: int, device) -> torch.Tensor:
 
 
 def count_per_env(mask: torch.Tensor) -> torch.Tensor:
-    """``[B]`` float32 sum of a flat uint8 mask over each env's cells (a BLAS gemv: fast)."""
-    ones = layout(mask.numel() // C.N_CELLS, mask.device).ones
-    return torch.mv(mask.view(-1, C.N_CELLS).float(), ones)
+    """``[B]`` float32 sum of a flat uint8 mask over each env's cells (exact: at most 81). Summing the
+    bytes beats a cast and a BLAS gemv, whose threading costs more than it saves at 81 columns."""
+    return mask.view(-1, C.N_CELLS).sum(1, dtype=torch.float32)
 
 
 def agent_position(grid: torch.Tensor) -> torch.Tensor:

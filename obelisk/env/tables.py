@@ -45,7 +45,6 @@ class Layout(NamedTuple):
     chase: torch.Tensor  # [81 agent cells, 81 cells] uint8: chase direction, bits 0-1 / 2-3 by coin
     neighbour: torch.Tensor  # [81, 4] int64 in-env index of each neighbour (the cell if outside)
     cell_index: torch.Tensor  # [81] float32 0..80, to find the agent with a gemv
-    ones: torch.Tensor  # [81] float32, to count per env with a gemv
     plane_codes: torch.Tensor  # [10] float32 cell codes 1..10 of the observation planes
     carried_rows: torch.Tensor  # [11, 6] float32: the carried one-hot of each cell code
 
@@ -123,7 +122,6 @@ def layout(batch: int, device: torch.device) -> Layout:
         chase=torch.tensor(chase, dtype=torch.uint8, device=device),
         neighbour=torch.tensor(neighbour, device=device),
         cell_index=torch.arange(C.N_CELLS, dtype=torch.float32, device=device),
-        ones=torch.ones(C.N_CELLS, device=device),
         plane_codes=torch.arange(1, C.N_CODES, dtype=torch.float32, device=device),
         carried_rows=torch.tensor([[float(code == block) for block in C.BLOCKS]
                                    for code in range(C.N_CODES)], device=device))
