@@ -3,15 +3,16 @@
 At batch 5000 an env step returns a fresh 16.7 MB agent input, and every rollout step allocates
 tensors of the batch's size. glibc serves blocks this large with ``mmap`` and gives them back to
 the system when they are freed (or trims them off the top of the heap), so the next step's block
-is faulted in again page by page: about a thousand minor page faults a step, which cost more than
-writing the observation planes. ``keep_freed_blocks`` raises glibc's mmap and trim thresholds
+is faulted in again page by page: about a thousand minor page faults a step at batch 5000, in
+most runs. ``keep_freed_blocks`` raises glibc's mmap and trim thresholds
 (``mallopt``) so that such blocks stay mapped and are reused. Values are unchanged, only where
 they live: results are the same bit for bit. The price is resident memory: up to
 ``TRIM_THRESHOLD`` of freed memory stays with the process.
 
-``run.py`` calls it before any stage; the benchmarks time the env and a training iteration
-with glibc's default behaviour first and then with this, in the same process. Elsewhere than
-glibc (macOS, musl) it does nothing and returns False.
+``run.py`` calls it before any stage. ``benchmarks/env_throughput.py`` times the env with glibc's
+default behaviour first and then with this, in the same process (``kept_blocks_speedup``);
+``benchmarks/train_throughput.py`` calls it first, as ``run.py`` does. Elsewhere than glibc
+(macOS, musl) it does nothing and returns False.
 
 >>> isinstance(keep_freed_blocks(), bool)
 True
