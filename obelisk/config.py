@@ -34,7 +34,8 @@ AT_LEAST_ONE = ("curriculum.n_tasks", "curriculum.replicas", "curriculum.generat
                     "data.predictor_episodes", "data.eval_episodes")))
 AT_LEAST_ZERO = ("curriculum.pretrain_episodes", "curriculum.keep_starting", "curriculum.warmup_episodes",
                  "agent.loss.entropy_coeff", "agent.loss.critic_coeff",
-                 "worldmodel.autoencoder.reward_weight", "agent.loss.imagined_reward_coeff")
+                 "worldmodel.autoencoder.reward_weight", "agent.loss.imagined_reward_coeff",
+                 "agent.loss.imagined_entropy_scale")
 ABOVE_ZERO = ("agent.optim.lr", "agent.loss.max_grad_norm", "worldmodel.autoencoder.lr",
               "worldmodel.predictor.lr", "worldmodel.predictor.grad_clip")
 RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": (0, 1),

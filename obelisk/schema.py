@@ -54,6 +54,7 @@ class LossConfig:
     max_grad_norm: float = MISSING
     per_task_advantage: bool = False
     imagined_reward_coeff: float = 0.0
+    imagined_entropy_scale: float = 1.0
     gradient: str = MISSING
 
 

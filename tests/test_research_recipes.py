@@ -114,3 +114,11 @@ def test_experiment_twins_adds_look_alike_twins_of_the_papers_own_tasks_none_tes
         assert tasks[twin].rows == task.rows and tasks[twin] != task
     assert tasks["angels_kill_zombies_cursed"].angel_kill_scale == -1.0
     assert {name for name, t in tasks.items() if t.fruit_scale == -1.0} == set(twins[:3])
+
+
+def test_experiment_twins_explore_is_twins_with_the_imagined_entropy_bonus_tripled():
+    twins = compose_config("run_dir=unused", "experiment=research/twins")
+    explore = compose_config("run_dir=unused", "experiment=research/twins_explore")
+    assert explore.agent.loss.imagined_entropy_scale == 3.0 and twins.agent.loss.imagined_entropy_scale == 1.0
+    explore.agent.loss.imagined_entropy_scale = 1.0
+    assert explore == twins  # nothing else differs

@@ -9,6 +9,7 @@ import pytest
 import torch
 
 from obelisk.train.agent import AgentTrainer
+from obelisk.train.loss import reduce_losses
 
 from conftest import ROOT, run_py
 
@@ -222,6 +223,26 @@ def test_imagined_reward_coeff_counts_the_imagined_trials_once_and_the_real_tria
     torch.testing.assert_close(loss_reward[:, real], rollout["next", "reward"][:, real])
     plain = AgentTrainer(smoke_cfg(), str(tmp_path / "p.pt"))
     assert plain._loss_reward(rollout) is rollout["next", "reward"]
+
+
+def test_imagined_entropy_scale_multiplies_the_imagined_trials_entropy_bonus_only(smoke_cfg, tmp_path):
+    """``agent.loss.imagined_entropy_scale``: the entropy bonus of the imagined trials' steps is
+    scaled, the real trial's and the other terms are the paper's."""
+    plain = AgentTrainer(smoke_cfg(), str(tmp_path / "p.pt"))
+    scaled = AgentTrainer(smoke_cfg("agent.loss.imagined_entropy_scale=3.0"), str(tmp_path / "s.pt"))
+    before, after = plain.train_episode(), scaled.train_episode()  # the same weights and rollout
+    assert after["train/loss_objective"] == pytest.approx(before["train/loss_objective"], rel=1e-5)
+    assert after["train/loss_critic"] == pytest.approx(before["train/loss_critic"], rel=1e-5)
+    rollout = scaled._play(scaled.pool.tasks_for(1), 0, reuse=False)
+    scaled.agent.embed_episodes(rollout)
+    scaled._write_advantage(rollout)
+    per_step = scaled.loss(rollout)["loss_entropy"]  # [B, T], -entropy_coeff * entropy
+    imagined = 3 * scaled.cfg.thinking.trial_steps
+    assert per_step.shape == rollout.shape and imagined < per_step.shape[1]
+    expected = (3.0 * per_step[:, :imagined].sum() + per_step[:, imagined:].sum()) / per_step.numel()
+    reduced = reduce_losses(scaled.loss(rollout), imagined, 3.0)["loss_entropy"]
+    torch.testing.assert_close(reduced, expected)
+    assert float(reduced) < float(per_step.mean()) < 0  # a larger bonus, so a lower loss
 
 
 @pytest.mark.parametrize("flip", [False, True])

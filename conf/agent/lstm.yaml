@@ -21,6 +21,8 @@ loss:
                                 # episodes (2069c28, 2026-12-16); on in every shipped training stage
   imagined_reward_coeff: 0.0    # > 0: the loss also counts the imagined trials' (perceived) reward, times this,
                                 # so that they learn the real trial's skills; the paper's is 0; not in the paper
+  imagined_entropy_scale: 1.0   # the entropy bonus in the imagined trials, times this: > 1 asks them to try more plans
+                                # while the real trial, which alone pays, exploits; the paper's is 1; not in the paper
 optim:
   _target_: torch.optim.Adam
   _partial_: true

@@ -22,7 +22,7 @@ from obelisk.tasks import test_task
 from obelisk.train.logging import postfix, trim_scalar_logs
 from obelisk.train.resume import settings
 from obelisk.train.keep import CheckpointRule
-from obelisk.train.loss import make_loss, standardize_per_task
+from obelisk.train.loss import make_loss, reduce_losses, standardize_per_task
 from obelisk.train.metrics import evaluation_metrics
 
 def agent_optim_state(state: dict, n_params: int) -> dict:
@@ -122,7 +122,8 @@ class AgentTrainer:
         else:
             self.agent.embed_episodes(rollout)  # one fused LSTM pass: the same gradient
         self._write_advantage(rollout)
-        losses = self.loss(rollout)
+        losses = reduce_losses(self.loss(rollout), rollout.shape[-1] - self.thinking.trial_steps,
+                               self.cfg.agent.loss.get("imagined_entropy_scale", 1.0))
         total = sum(value for key, value in losses.items() if key.startswith("loss_"))
         if not torch.isfinite(total):
             raise self._stopped(f"non-finite loss ({float(total.detach())})")

@@ -1,5 +1,6 @@
-"""The agent's loss: TorchRL's A2C loss with the configured advantage estimator, and the
-per-task advantage standardisation (``agent.loss.per_task_advantage``)."""
+"""The agent's loss: TorchRL's A2C loss with the configured advantage estimator, the
+per-task advantage standardisation (``agent.loss.per_task_advantage``) and the imagined
+trials' own entropy bonus (``agent.loss.imagined_entropy_scale``)."""
 
 import torch
 from torchrl.objectives import A2CLoss, ValueEstimators
@@ -25,10 +26,34 @@ def make_loss(agent, cfg) -> A2CLoss:
     """TorchRL's A2C loss over the agent's heads, with the configured advantage estimator."""
     if cfg["advantage"] not in ESTIMATORS:
         raise ValueError(f"agent.loss.advantage={cfg['advantage']!r} is unknown; choose gae or mc")
+    # Per-step losses where the imagined trials' entropy bonus is scaled (``reduce_losses``).
+    reduction = None if cfg.get("imagined_entropy_scale", 1.0) == 1.0 else "none"
     loss = A2CLoss(agent.actor, agent.critic, entropy_coeff=cfg["entropy_coeff"],
-                   critic_coeff=cfg["critic_coeff"], loss_critic_type="l2")
+                   critic_coeff=cfg["critic_coeff"], loss_critic_type="l2", reduction=reduction)
     params = {"gamma": cfg["gamma"]}
     if cfg["advantage"] == "gae":
         params["lmbda"] = cfg["lmbda"]
     loss.make_value_estimator(ESTIMATORS[cfg["advantage"]], **params)
     return loss
+
+
+def reduce_losses(losses, imagined_steps: int, imagined_entropy_scale: float) -> dict:
+    """A2C's losses with every ``loss_*`` term a scalar. Per-step terms ``[B, T]`` (``make_loss``
+    with a scale other than 1) are averaged, the entropy bonus of each episode's first
+    ``imagined_steps`` steps (its imagined trials) first multiplied by ``imagined_entropy_scale``:
+    above 1 the imagined trials are pushed to try more plans while the real trial, which alone
+    pays, keeps the agent's own bonus.
+
+    >>> losses = {"loss_entropy": torch.tensor([[-1.0, -1.0, -1.0, -1.0]]), "loss_critic": torch.ones(1, 4)}
+    >>> {k: float(v) for k, v in reduce_losses(losses, imagined_steps=2, imagined_entropy_scale=3.0).items()}
+    {'loss_entropy': -2.0, 'loss_critic': 1.0}
+    """
+    out = dict(losses.items())
+    for key, value in out.items():
+        if key.startswith("loss_") and value.dim() > 0:
+            if key == "loss_entropy":
+                weight = torch.ones(value.shape[-1], device=value.device)
+                weight[:imagined_steps] = imagined_entropy_scale
+                value = value * weight
+            out[key] = value.mean()
+    return out
