@@ -122,3 +122,11 @@ def test_experiment_twins_explore_is_twins_with_the_imagined_entropy_bonus_tripl
     assert explore.agent.loss.imagined_entropy_scale == 3.0 and twins.agent.loss.imagined_entropy_scale == 1.0
     explore.agent.loss.imagined_entropy_scale = 1.0
     assert explore == twins  # nothing else differs
+
+
+def test_experiment_twins_imagined_reward_is_twins_with_the_imagined_reward_in_the_loss():
+    twins = compose_config("run_dir=unused", "experiment=research/twins")
+    paid = compose_config("run_dir=unused", "experiment=research/twins_imagined_reward")
+    assert paid.agent.loss.imagined_reward_coeff == 0.3 and twins.agent.loss.imagined_reward_coeff == 0.0
+    paid.agent.loss.imagined_reward_coeff = 0.0
+    assert paid == twins  # nothing else differs
