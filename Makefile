@@ -19,10 +19,11 @@ $(VENV)/.installed: pyproject.toml
 run: venv
 	$(PY) run.py $(ARGS)
 
-# Lint and the import layers first (seconds), then the suite. Two workers of one thread each:
+# Lint, format and the import layers first (seconds), then the suite. Two workers of one thread each:
 # the suite takes about half the time on 2 cores (5:07 against 9:44, 9a422da, 2026-12-18).
 test: venv
 	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 	$(VENV)/bin/lint-imports
 	OMP_NUM_THREADS=1 $(PY) -m pytest -n 2 $(ARGS)
 

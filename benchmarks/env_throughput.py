@@ -124,12 +124,17 @@ def main() -> None:
     warm_until = time.perf_counter() + 2.0  # thread pool, allocator and caches settle
     while time.perf_counter() < warm_until:
         time_rules(env, actions, 5), time_env(env, actions, 5)
-    runs = {"rules": lambda: time_rules(env, actions, args.steps),
-            "env": lambda: time_env(env, actions, args.steps),
-            "env+step_mdp": lambda: time_env(env, actions, args.steps, True)}
+    runs = {
+        "rules": lambda: time_rules(env, actions, args.steps),
+        "env": lambda: time_env(env, actions, args.steps),
+        "env+step_mdp": lambda: time_env(env, actions, args.steps, True),
+    }
     # glibc's own behaviour first: once set, its mmap threshold no longer adapts.
-    default, default_faults = best_rounds({f"{name} (default malloc)": run for name, run in runs.items()
-                                           if name != "env+step_mdp"}, args.rounds, args.steps)
+    default, default_faults = best_rounds(
+        {f"{name} (default malloc)": run for name, run in runs.items() if name != "env+step_mdp"},
+        args.rounds,
+        args.steps,
+    )
     kept = keep_freed_blocks()
     best, faults = best_rounds(runs, args.rounds, args.steps)
     best, faults = {**best, **default}, {**faults, **default_faults}
@@ -137,24 +142,30 @@ def main() -> None:
     speed = {name: args.batch / wall for name, (wall, _) in best.items()}
     speed["reference"] = 1.0 / best["reference"][0]
     load = (load_before, os.getloadavg()[0])
-    print(f"batch {args.batch}, {args.threads} threads, best of {args.rounds} rounds of "
-          f"{args.steps} steps, load average {load[0]:.2f} -> {load[1]:.2f} on {os.cpu_count()} CPUs; "
-          f"freed blocks kept (obelisk.memory, as run.py): {kept}")
+    print(
+        f"batch {args.batch}, {args.threads} threads, best of {args.rounds} rounds of "
+        f"{args.steps} steps, load average {load[0]:.2f} -> {load[1]:.2f} on {os.cpu_count()} CPUs; "
+        f"freed blocks kept (obelisk.memory, as run.py): {kept}"
+    )
     print(f"{'path':<24}{'ms/step':>10}{'cpu ms/step':>13}{'env-steps/s':>15}{'faults/step':>13}")
     for name, (wall, cpu) in best.items():
         fault_column = f"{faults[name]:>13,.0f}" if name in faults else ""
         print(f"{name:<24}{wall * 1e3:>10.3f}{cpu * 1e3:>13.3f}{speed[name]:>15,.0f}{fault_column}")
-    result = {"batch": args.batch, "threads": args.threads,
-              "rules_steps_per_s": round(speed["rules"]), "env_steps_per_s": round(speed["env"]),
-              "env_step_mdp_steps_per_s": round(speed["env+step_mdp"]),
-              "reference_steps_per_s": round(speed["reference"]),
-              "envbase_overhead": round(best["env"][0] / best["rules"][0], 3),
-              "env_vs_reference": round(speed["env"] / speed["reference"], 1),
-              "env_default_malloc_steps_per_s": round(speed["env (default malloc)"]),
-              "kept_blocks_speedup": round(speed["env"] / speed["env (default malloc)"], 3),
-              "env_faults_per_step": round(faults["env"]), "env_default_malloc_faults_per_step":
-              round(faults["env (default malloc)"]),
-              "load_average": [round(x, 2) for x in load]}
+    result = {
+        "batch": args.batch,
+        "threads": args.threads,
+        "rules_steps_per_s": round(speed["rules"]),
+        "env_steps_per_s": round(speed["env"]),
+        "env_step_mdp_steps_per_s": round(speed["env+step_mdp"]),
+        "reference_steps_per_s": round(speed["reference"]),
+        "envbase_overhead": round(best["env"][0] / best["rules"][0], 3),
+        "env_vs_reference": round(speed["env"] / speed["reference"], 1),
+        "env_default_malloc_steps_per_s": round(speed["env (default malloc)"]),
+        "kept_blocks_speedup": round(speed["env"] / speed["env (default malloc)"], 3),
+        "env_faults_per_step": round(faults["env"]),
+        "env_default_malloc_faults_per_step": round(faults["env (default malloc)"]),
+        "load_average": [round(x, 2) for x in load],
+    }
     print(json.dumps(result))
 
 

@@ -35,7 +35,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)  # run as a script from anywhere: obelisk is the checkout's
 CONF = os.path.join(ROOT, "conf")
 CHECKPOINTS = os.path.join(ROOT, "checkpoints", "cpu")
-GIB = 2 ** 30
+GIB = 2**30
 DEVICE = "cuda"
 
 
@@ -55,8 +55,7 @@ def config(run_dir: str, *overrides: str):
     import obelisk.schema  # noqa: F401  (registers the config schema)
 
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        return compose("config", overrides=[f"device={DEVICE}", "logger=none", f"run_dir={run_dir}",
-                                            *overrides])
+        return compose("config", overrides=[f"device={DEVICE}", "logger=none", f"run_dir={run_dir}", *overrides])
 
 
 def timed(fn):
@@ -75,10 +74,14 @@ def train(run_dir: str, episodes: int) -> dict:
     torch.cuda.reset_peak_memory_stats()
     trainer = AgentTrainer(cfg, os.path.join(run_dir, "agent_training.pt"))
     seconds = [timed(trainer.step)[0] for _ in range(episodes)]
-    return {"trainer": trainer, "batch": trainer.pool.n_tasks * trainer.pool.replicas,
-            "hidden": trainer.agent.hidden_size, "first_episode_s": seconds[0],
-            "episode_s": statistics.median(seconds[1:] or seconds),
-            "peak_gib": torch.cuda.max_memory_allocated() / GIB}
+    return {
+        "trainer": trainer,
+        "batch": trainer.pool.n_tasks * trainer.pool.replicas,
+        "hidden": trainer.agent.hidden_size,
+        "first_episode_s": seconds[0],
+        "episode_s": statistics.median(seconds[1:] or seconds),
+        "peak_gib": torch.cuda.max_memory_allocated() / GIB,
+    }
 
 
 def worldmodel_stage(run_dir: str, agent, episodes: int) -> dict:
@@ -89,21 +92,31 @@ def worldmodel_stage(run_dir: str, agent, episodes: int) -> dict:
             pass
 
     data = {k: episodes for k in ("batch", "autoencoder_episodes", "predictor_episodes", "eval_episodes")}
-    cfg = config(run_dir, "preset=paper", "thinking=simulator", "worldmodel=small",
-                 "worldmodel.autoencoder.steps=20", "worldmodel.predictor.steps=20",
-                 f"worldmodel.data.n_tasks={max(1, episodes // 10)}",
-                 *(f"worldmodel.data.{k}={v}" for k, v in data.items()))
+    cfg = config(
+        run_dir,
+        "preset=paper",
+        "thinking=simulator",
+        "worldmodel=small",
+        "worldmodel.autoencoder.steps=20",
+        "worldmodel.predictor.steps=20",
+        f"worldmodel.data.n_tasks={max(1, episodes // 10)}",
+        *(f"worldmodel.data.{k}={v}" for k, v in data.items()),
+    )
     torch.cuda.reset_peak_memory_stats()
     seconds, (model, metrics) = timed(lambda: train_worldmodel(cfg, agent, NoLogger(), run_dir))
     assert next(model.parameters()).device.type == DEVICE, "the world model did not train on the GPU"
-    return {"seconds": seconds, "bit_error_rate": metrics["heldout/bit_error_rate"],
-            "peak_gib": torch.cuda.max_memory_allocated() / GIB}
+    return {
+        "seconds": seconds,
+        "bit_error_rate": metrics["heldout/bit_error_rate"],
+        "peak_gib": torch.cuda.max_memory_allocated() / GIB,
+    }
 
 
-EVAL_MODES = ([("simulator", {}), ("blank", {"mode": "simulator", "blank": True})]
-              + [(f"worldmodel {b}", {"mode": "worldmodel", "binarise": b})
-                 for b in ("threshold", "sample", "counts", "moves")]
-              + [("encoded", {"mode": "encoded"}), ("none", {"mode": "none"})])
+EVAL_MODES = (
+    [("simulator", {}), ("blank", {"mode": "simulator", "blank": True})]
+    + [(f"worldmodel {b}", {"mode": "worldmodel", "binarise": b}) for b in ("threshold", "sample", "counts", "moves")]
+    + [("encoded", {"mode": "encoded"}), ("none", {"mode": "none"})]
+)
 
 
 def evaluate_modes(run_dir: str, n_envs: int, rows: list, failed: list) -> dict:
@@ -112,17 +125,22 @@ def evaluate_modes(run_dir: str, n_envs: int, rows: list, failed: list) -> dict:
 
     from obelisk.evaluate import evaluate, load_models
 
-    cfg = config(run_dir, "preset=cpu", f"eval.n_envs={n_envs}",
-                 f"eval.agent_checkpoint={os.path.join(CHECKPOINTS, 'agent.pt')}",
-                 f"eval.worldmodel_checkpoint={os.path.join(CHECKPOINTS, 'worldmodel.pt')}")
+    cfg = config(
+        run_dir,
+        "preset=cpu",
+        f"eval.n_envs={n_envs}",
+        f"eval.agent_checkpoint={os.path.join(CHECKPOINTS, 'agent.pt')}",
+        f"eval.worldmodel_checkpoint={os.path.join(CHECKPOINTS, 'worldmodel.pt')}",
+    )
     agent, worldmodel = load_models(cfg, device=torch.device(DEVICE), need_worldmodel=True)
     env_cfg = {"rewards": dict(cfg.env.rewards), "dynamics": dict(cfg.env.dynamics)}
     base = dict(OmegaConf.to_container(cfg.thinking, resolve=True), mode="simulator")
     torch.cuda.reset_peak_memory_stats()
     results = {}
     for name, change in EVAL_MODES:
-        run = functools.partial(evaluate, agent, env_cfg, dict(base, **change), n_envs, seed=0,
-                                worldmodel=worldmodel, device=DEVICE)
+        run = functools.partial(
+            evaluate, agent, env_cfg, dict(base, **change), n_envs, seed=0, worldmodel=worldmodel, device=DEVICE
+        )
         result = attempt(f"evaluate {name}", functools.partial(timed, run), rows, failed)
         if result is not None:
             seconds, real_reward = result[0], result[1]["trial_reward"][-1]
@@ -139,7 +157,7 @@ def env_steps(batch: int, steps: int) -> float:
     from obelisk.env import GridWorldEnv
     from obelisk.tasks import test_task
 
-    env = GridWorldEnv([test_task()], replicas=batch, seed=0, device=DEVICE, max_steps=10 ** 6)
+    env = GridWorldEnv([test_task()], replicas=batch, seed=0, device=DEVICE, max_steps=10**6)
     env.reset()
     actions = [env.action_spec.rand() for _ in range(8)]
     step = lambda i: env.step(TensorDict(action=actions[i % 8], batch_size=env.batch_size))  # noqa: E731
@@ -166,21 +184,33 @@ def run_all(args, run_dir: str) -> tuple[list, dict, list]:
     result = {"device": torch.cuda.get_device_name(), "torch": torch.__version__}
     trained = attempt("train", lambda: train(run_dir, args.episodes), rows, failed)
     if trained is not None:
-        rows += [("train: seconds per episode (median after the first)", f"{trained['episode_s']:.2f} s"),
-                 ("train: first episode (warm-up)", f"{trained['first_episode_s']:.2f} s"),
-                 ("train: peak GPU memory", f"{trained['peak_gib']:.2f} GiB")]
-        result.update(train_batch=trained["batch"], train_hidden=trained["hidden"],
-                      train_episode_s=round(trained["episode_s"], 3),
-                      train_first_episode_s=round(trained["first_episode_s"], 3),
-                      train_peak_gib=round(trained["peak_gib"], 3))
-        stage = attempt("worldmodel stage", lambda: worldmodel_stage(run_dir, trained["trainer"].agent,
-                                                                     args.wm_episodes), rows, failed)
+        rows += [
+            ("train: seconds per episode (median after the first)", f"{trained['episode_s']:.2f} s"),
+            ("train: first episode (warm-up)", f"{trained['first_episode_s']:.2f} s"),
+            ("train: peak GPU memory", f"{trained['peak_gib']:.2f} GiB"),
+        ]
+        result.update(
+            train_batch=trained["batch"],
+            train_hidden=trained["hidden"],
+            train_episode_s=round(trained["episode_s"], 3),
+            train_first_episode_s=round(trained["first_episode_s"], 3),
+            train_peak_gib=round(trained["peak_gib"], 3),
+        )
+        stage = attempt(
+            "worldmodel stage",
+            lambda: worldmodel_stage(run_dir, trained["trainer"].agent, args.wm_episodes),
+            rows,
+            failed,
+        )
         if stage is not None:
-            rows.append(("worldmodel stage (small, 20 + 20 steps)",
-                         f"{stage['seconds']:.1f} s, peak {stage['peak_gib']:.2f} GiB"))
+            rows.append(
+                (
+                    "worldmodel stage (small, 20 + 20 steps)",
+                    f"{stage['seconds']:.1f} s, peak {stage['peak_gib']:.2f} GiB",
+                )
+            )
             result["worldmodel_stage"] = {k: round(v, 4) for k, v in stage.items()}
-    evaluated = attempt("evaluate", lambda: evaluate_modes(run_dir, args.eval_envs, rows, failed),
-                        rows, failed)
+    evaluated = attempt("evaluate", lambda: evaluate_modes(run_dir, args.eval_envs, rows, failed), rows, failed)
     if evaluated is not None:
         rows.append(("evaluate: peak GPU memory", f"{evaluated['peak_gib']:.2f} GiB"))
         result["evaluate"] = evaluated

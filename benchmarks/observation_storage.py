@@ -71,22 +71,31 @@ def main() -> None:
     cast = torch.empty(args.batch, PLANES)
     float_planes(grid, as_float), uint8_planes(grid, as_uint8)
     assert torch.equal(as_float, as_uint8.float()), "the two storages disagree"
-    runs = {"float32": lambda: float_planes(grid, as_float),
-            "uint8": lambda: uint8_planes(grid, as_uint8),
-            "uint8 + cast": lambda: cast.copy_(uint8_planes(grid, as_uint8)),
-            "float32 + nonzero": lambda: float_planes(grid, as_float).nonzero(as_tuple=True),
-            "uint8 + nonzero": lambda: uint8_planes(grid, as_uint8).nonzero(as_tuple=True)}
+    runs = {
+        "float32": lambda: float_planes(grid, as_float),
+        "uint8": lambda: uint8_planes(grid, as_uint8),
+        "uint8 + cast": lambda: cast.copy_(uint8_planes(grid, as_uint8)),
+        "float32 + nonzero": lambda: float_planes(grid, as_float).nonzero(as_tuple=True),
+        "uint8 + nonzero": lambda: uint8_planes(grid, as_uint8).nonzero(as_tuple=True),
+    }
     best = best_of(runs, args.rounds)
     print(f"batch {args.batch}, {args.threads} threads, {PLANES} plane values per env, best of {args.rounds} rounds")
     print(f"{'storage':<20}{'ms/step':>10}{'env-steps/s':>15}")
     for name, seconds in best.items():
         print(f"{name:<20}{seconds * 1e3:>10.3f}{args.batch / seconds:>15,.0f}")
     ratio = lambda a, b: round(best[a] / best[b], 3)  # noqa: E731
-    print(json.dumps({"batch": args.batch, "threads": args.threads,
-                      **{f"{name.replace(' + ', '_')}_ms": round(s * 1e3, 3) for name, s in best.items()},
-                      "uint8_speedup_planes": ratio("float32", "uint8"),
-                      "uint8_speedup_with_cast": ratio("float32", "uint8 + cast"),
-                      "uint8_speedup_with_nonzero": ratio("float32 + nonzero", "uint8 + nonzero")}))
+    print(
+        json.dumps(
+            {
+                "batch": args.batch,
+                "threads": args.threads,
+                **{f"{name.replace(' + ', '_')}_ms": round(s * 1e3, 3) for name, s in best.items()},
+                "uint8_speedup_planes": ratio("float32", "uint8"),
+                "uint8_speedup_with_cast": ratio("float32", "uint8 + cast"),
+                "uint8_speedup_with_nonzero": ratio("float32 + nonzero", "uint8 + nonzero"),
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

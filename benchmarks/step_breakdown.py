@@ -60,6 +60,7 @@ def layers(trainer, rounds: int) -> dict:
         def step(td):
             td["action"] = action
             return step_mdp(layer.step(td), keep_other=True, exclude_action=False)
+
         return step
 
     def acting(td):
@@ -76,8 +77,9 @@ def layers(trainer, rounds: int) -> dict:
     with torch.no_grad():
         return {
             "rules": per_step_ms(rules_step, real.reset, rounds),
-            "GridWorldEnv._step": per_step_ms(lambda td: (real._step(td.set("action", action)), td)[1],
-                                              real.reset, rounds),
+            "GridWorldEnv._step": per_step_ms(
+                lambda td: (real._step(td.set("action", action)), td)[1], real.reset, rounds
+            ),
             "ThinkingEnv.step + step_mdp": per_step_ms(stepped(thinking), thinking.reset, rounds),
             "training env (transforms) .step + step_mdp": per_step_ms(stepped(env), env.reset, rounds),
             "policy alone": per_step_ms(alone(policy), env.reset, rounds),
@@ -107,12 +109,15 @@ def input_product(inputs: torch.Tensor, weight: torch.Tensor, rounds: int) -> di
     def bag(td):
         nonzero = inputs.nonzero()
         offsets = torch.searchsorted(nonzero[:, 0].contiguous(), batch)
-        torch.nn.functional.embedding_bag(nonzero[:, 1], rows, offsets, mode="sum",
-                                          per_sample_weights=inputs[nonzero[:, 0], nonzero[:, 1]])
+        torch.nn.functional.embedding_bag(
+            nonzero[:, 1], rows, offsets, mode="sum", per_sample_weights=inputs[nonzero[:, 0], nonzero[:, 1]]
+        )
         return td
 
-    return {"input product, dense": per_step_ms(lambda td: (inputs @ rows, td)[1], lambda: None, rounds),
-            "input product, embedding_bag": per_step_ms(bag, lambda: None, rounds)}
+    return {
+        "input product, dense": per_step_ms(lambda td: (inputs @ rows, td)[1], lambda: None, rounds),
+        "input product, embedding_bag": per_step_ms(bag, lambda: None, rounds),
+    }
 
 
 def main():
@@ -124,17 +129,23 @@ def main():
     torch.set_num_threads(args.threads)
     scratch = tempfile.mkdtemp(prefix="obelisk-bench-")  # a run directory nothing is kept in
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("config", overrides=[f"preset={args.preset}", "thinking=simulator",
-                                           "logger=none", f"run_dir={scratch}"])
+        cfg = compose(
+            "config", overrides=[f"preset={args.preset}", "thinking=simulator", "logger=none", f"run_dir={scratch}"]
+        )
     trainer = AgentTrainer(cfg, os.path.join(scratch, "unused.pt"))
     batch = trainer.pool.n_tasks * trainer.pool.replicas
     rows = layers(trainer, args.rounds)
-    print(f"batch {batch}, hidden {trainer.agent.hidden_size}, {args.threads} threads, "
-          f"best of {args.rounds} runs of {STEPS} steps")
+    print(
+        f"batch {batch}, hidden {trainer.agent.hidden_size}, {args.threads} threads, "
+        f"best of {args.rounds} runs of {STEPS} steps"
+    )
     for name, ms in rows.items():
         print(f"{name:<50} {ms:7.3f} ms a step")
-    print(json.dumps({"batch": batch, "threads": args.threads,
-                      **{name.strip(): round(ms, 4) for name, ms in rows.items()}}))
+    print(
+        json.dumps(
+            {"batch": batch, "threads": args.threads, **{name.strip(): round(ms, 4) for name, ms in rows.items()}}
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -46,8 +46,12 @@ def timed(fn, iterations: int) -> float:
 
 
 VARIANTS = {  # name: (agent.loss.gradient or None for the configured one, fast_rollout, sparse_input)
-    "configured": (None, True, True), "plain": (None, False, False), "fast_dense": (None, True, False),
-    "rollout": ("rollout", True, True), "recompute": ("recompute", True, True)}
+    "configured": (None, True, True),
+    "plain": (None, False, False),
+    "fast_dense": (None, True, False),
+    "rollout": ("rollout", True, True),
+    "recompute": ("recompute", True, True),
+}
 
 
 def interleaved(trainer, iterations: int) -> dict:
@@ -79,8 +83,10 @@ def bare_network(trainer, batch: int, steps: int, observation: torch.Tensor | No
 
     def run():
         from tensordict import TensorDict
-        td = TensorDict({"observation": obs, "is_init": torch.zeros(batch, steps, 1, dtype=torch.bool)},
-                        batch_size=[batch, steps])
+
+        td = TensorDict(
+            {"observation": obs, "is_init": torch.zeros(batch, steps, 1, dtype=torch.bool)}, batch_size=[batch, steps]
+        )
         td["is_init"][:, 0] = True
         trainer.agent.embed_episodes(td)
         logits = agent.actor.module[0](td)["logits"]
@@ -88,6 +94,7 @@ def bare_network(trainer, batch: int, steps: int, observation: torch.Tensor | No
         (logits.logsumexp(-1).mean() + value.mean()).backward()
         for p in params:
             p.grad = None
+
     return run
 
 
@@ -98,6 +105,7 @@ def with_sparse(agent, sparse: bool, run):
             return run()
         finally:
             agent.sparse_input = configured
+
     return wrapped
 
 
@@ -119,13 +127,15 @@ def kernels(trainer, run, iterations: int) -> dict:
 
 def policy_alone(trainer, env, steps: int):
     """The policy's 120 sequential steps on a recorded episode's inputs, without the env."""
-    recorded = play_episode(env, trainer.agent.policy, steps,
-                            keep=("observation", "is_init", "recurrent_state_h", "recurrent_state_c"))
+    recorded = play_episode(
+        env, trainer.agent.policy, steps, keep=("observation", "is_init", "recurrent_state_h", "recurrent_state_c")
+    )
 
     def run():
         with torch.no_grad():
             for t in range(steps):
                 trainer.agent.policy(recorded[:, t].clone())
+
     return run
 
 
@@ -139,8 +149,9 @@ def main():
     keep_freed_blocks()  # as run.py: every variant and the bare network reuse freed pages
     scratch = tempfile.mkdtemp(prefix="obelisk-bench-")  # a run directory nothing is kept in
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("config", overrides=[f"preset={args.preset}", "thinking=simulator",
-                                           "logger=none", f"run_dir={scratch}"])
+        cfg = compose(
+            "config", overrides=[f"preset={args.preset}", "thinking=simulator", "logger=none", f"run_dir={scratch}"]
+        )
     trainer = AgentTrainer(cfg, os.path.join(scratch, "unused.pt"))
     agent, batch = trainer.agent, trainer.pool.n_tasks * trainer.pool.replicas
     steps = cfg.thinking.trial_steps * (cfg.thinking.n_thinking_trials + 1)
@@ -152,50 +163,62 @@ def main():
     network = network_kernels["native"]
     env = trainer._env
     recorded = play(env, agent, steps, keep=("observation",))["observation"]
-    network_sparse = timed(with_sparse(agent, True, bare_network(trainer, batch, steps, recorded)),
-                           args.iterations)
+    network_sparse = timed(with_sparse(agent, True, bare_network(trainer, batch, steps, recorded)), args.iterations)
     rollout = timed(lambda: play_episode(env, agent.policy, steps, grad=True), args.iterations)
     no_graph = timed(lambda: play_episode(env, agent.policy, steps), args.iterations)
     fast = timed(lambda: play(env, agent, steps), args.iterations)
     random_policy = timed(lambda: env.rollout(steps, break_when_any_done=False), 1)
     policy = timed(policy_alone(trainer, env, steps), args.iterations)
-    rows = [(f"iteration, {configured}, as configured (fast, sparse)", iteration),
-            ("  fast episode (sparse, no graph)", fast),
-            ("iteration, plain path (TorchRL loop, dense LSTM)", iterations["plain"]),
-            ("iteration, fast episode, dense LSTM", iterations["fast_dense"]),
-            ("iteration, fast, sparse, gradient=rollout", iterations["rollout"]),
-            ("iteration, fast, sparse, gradient=recompute", iterations["recompute"]),
-            ("plain rollout with the policy (graph kept)", rollout),
-            ("plain rollout with the policy (no graph)", no_graph),
-            ("rollout with random actions (env only)", random_policy),
-            ("policy alone, 120 sequential steps (no env)", policy),
-            (f"iteration, {configured}, fast, dense, oneDNN's LSTM kernel", iteration_kernels["onednn"]),
-            ("  the same again, PyTorch's own (the default)", iteration_kernels["native"]),
-            ("bare network forward + backward (dense)", network),
-            ("  the same with oneDNN's LSTM kernel", network_kernels["onednn"]),
-            ("  sparse product, recorded observations", network_sparse)]
+    rows = [
+        (f"iteration, {configured}, as configured (fast, sparse)", iteration),
+        ("  fast episode (sparse, no graph)", fast),
+        ("iteration, plain path (TorchRL loop, dense LSTM)", iterations["plain"]),
+        ("iteration, fast episode, dense LSTM", iterations["fast_dense"]),
+        ("iteration, fast, sparse, gradient=rollout", iterations["rollout"]),
+        ("iteration, fast, sparse, gradient=recompute", iterations["recompute"]),
+        ("plain rollout with the policy (graph kept)", rollout),
+        ("plain rollout with the policy (no graph)", no_graph),
+        ("rollout with random actions (env only)", random_policy),
+        ("policy alone, 120 sequential steps (no env)", policy),
+        (f"iteration, {configured}, fast, dense, oneDNN's LSTM kernel", iteration_kernels["onednn"]),
+        ("  the same again, PyTorch's own (the default)", iteration_kernels["native"]),
+        ("bare network forward + backward (dense)", network),
+        ("  the same with oneDNN's LSTM kernel", network_kernels["onednn"]),
+        ("  sparse product, recorded observations", network_sparse),
+    ]
     print(f"batch {batch}, hidden {agent.hidden_size}, {steps} steps, {args.threads} threads")
     for name, seconds in rows:
         print(f"{name:<52} {seconds:8.3f} s")
-    print(json.dumps({"batch": batch, "hidden": agent.hidden_size, "threads": args.threads,
-                      "iteration_s": round(iteration, 4), "network_fwd_bwd_s": round(network, 4),
-                      "gradient": configured, "plain_iteration_s": round(iterations["plain"], 4),
-                      "fast_dense_iteration_s": round(iterations["fast_dense"], 4),
-                      "speedup_vs_plain": round(iterations["plain"] / iteration, 3),
-                      "speedup_fast_dense_vs_plain": round(iterations["plain"] / iterations["fast_dense"], 3),
-                      "iteration_rollout_s": round(iterations["rollout"], 4),
-                      "iteration_recompute_s": round(iterations["recompute"], 4),
-                      "fast_rollout_s": round(fast, 4),
-                      "rollout_s": round(rollout, 4), "no_graph_rollout_s": round(no_graph, 4),
-                      "env_only_rollout_s": round(random_policy, 4),
-                      "policy_alone_s": round(policy, 4),
-                      "network_onednn_s": round(network_kernels["onednn"], 4),
-                      "network_sparse_fwd_bwd_s": round(network_sparse, 4),
-                      "iteration_onednn_s": round(iteration_kernels["onednn"], 4),
-                      "iteration_native_s": round(iteration_kernels["native"], 4),
-                      "overhead_vs_sparse_network": round(iteration / network_sparse, 3),
-                      "overhead_floor_recompute": round((network + policy) / network, 3),
-                      "overhead": round(iteration / network, 3)}))
+    print(
+        json.dumps(
+            {
+                "batch": batch,
+                "hidden": agent.hidden_size,
+                "threads": args.threads,
+                "iteration_s": round(iteration, 4),
+                "network_fwd_bwd_s": round(network, 4),
+                "gradient": configured,
+                "plain_iteration_s": round(iterations["plain"], 4),
+                "fast_dense_iteration_s": round(iterations["fast_dense"], 4),
+                "speedup_vs_plain": round(iterations["plain"] / iteration, 3),
+                "speedup_fast_dense_vs_plain": round(iterations["plain"] / iterations["fast_dense"], 3),
+                "iteration_rollout_s": round(iterations["rollout"], 4),
+                "iteration_recompute_s": round(iterations["recompute"], 4),
+                "fast_rollout_s": round(fast, 4),
+                "rollout_s": round(rollout, 4),
+                "no_graph_rollout_s": round(no_graph, 4),
+                "env_only_rollout_s": round(random_policy, 4),
+                "policy_alone_s": round(policy, 4),
+                "network_onednn_s": round(network_kernels["onednn"], 4),
+                "network_sparse_fwd_bwd_s": round(network_sparse, 4),
+                "iteration_onednn_s": round(iteration_kernels["onednn"], 4),
+                "iteration_native_s": round(iteration_kernels["native"], 4),
+                "overhead_vs_sparse_network": round(iteration / network_sparse, 3),
+                "overhead_floor_recompute": round((network + policy) / network, 3),
+                "overhead": round(iteration / network, 3),
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -29,7 +29,8 @@ def steps_per_second(env, steps: int) -> float:
     td = env.reset()
     generator = torch.Generator().manual_seed(0)
     actions = torch.nn.functional.one_hot(
-        torch.randint(0, C.N_ACTIONS, (steps, env.batch_size[0]), generator=generator), C.N_ACTIONS)
+        torch.randint(0, C.N_ACTIONS, (steps, env.batch_size[0]), generator=generator), C.N_ACTIONS
+    )
     td["action"] = actions[0]
     env.step(td)  # warm-up
     start = time.perf_counter()
@@ -53,16 +54,24 @@ def main():
     model = WorldModel(**sizes).eval()
     with torch.no_grad():
         sim = steps_per_second(simulator, args.steps)
-        wm = {how: steps_per_second(WorldModelEnv(model, simulator, seed=0, binarise=how), args.steps)
-              for how in TIMED}
+        wm = {how: steps_per_second(WorldModelEnv(model, simulator, seed=0, binarise=how), args.steps) for how in TIMED}
     print(f"batch {args.batch}, world model {sizes}, {args.threads} threads")
     print(f"{'simulator (GridWorldEnv)':<36} {sim:14,.0f} env-steps/s")
     for how, rate in wm.items():
-        print(f"{'world model (WorldModelEnv), ' + how:<36} {rate:14,.0f} env-steps/s  "
-              f"(simulator / it: {sim / rate:.1f})")
-    print(json.dumps({"batch": args.batch, "sizes": args.sizes, "simulator_steps_per_s": round(sim),
-                      **{f"worldmodel_{how}_steps_per_s": round(rate) for how, rate in wm.items()},
-                      **{f"slowdown_{how}": round(sim / rate, 2) for how, rate in wm.items()}}))
+        print(
+            f"{'world model (WorldModelEnv), ' + how:<36} {rate:14,.0f} env-steps/s  (simulator / it: {sim / rate:.1f})"
+        )
+    print(
+        json.dumps(
+            {
+                "batch": args.batch,
+                "sizes": args.sizes,
+                "simulator_steps_per_s": round(sim),
+                **{f"worldmodel_{how}_steps_per_s": round(rate) for how, rate in wm.items()},
+                **{f"slowdown_{how}": round(sim / rate, 2) for how, rate in wm.items()},
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -98,12 +98,12 @@ def safe_load(path: str, map_location="cpu"):
         return torch.load(path, map_location=map_location, weights_only=True)
     except pickle.UnpicklingError as err:
         if "weights_only" in str(err) or "Weights only" in str(err):
-            raise CheckpointError(f"checkpoint {path} is refused: it holds objects other than "
-                                  "weights, which loading would run as code") from None
+            raise CheckpointError(
+                f"checkpoint {path} is refused: it holds objects other than weights, which loading would run as code"
+            ) from None
         raise CheckpointError(f"checkpoint {path} is corrupt (UnpicklingError)") from None
     except Exception as err:  # torch raises many kinds on a truncated zip
-        raise CheckpointError(f"checkpoint {path} is truncated or corrupt "
-                              f"({type(err).__name__})") from None
+        raise CheckpointError(f"checkpoint {path} is truncated or corrupt ({type(err).__name__})") from None
 
 
 # Signature keys added after checkpoints were shipped, and what an older file without them means.
@@ -130,12 +130,15 @@ def load_checkpoint(path: str, kind: str, signature: dict | None = None) -> dict
     for key, want in (signature or {}).items():
         have = data["signature"].get(key, SIGNATURE_DEFAULTS.get(key))
         if have != want:
-            raise CheckpointError(f"checkpoint {path} was saved with {key}={have}, "
-                                  f"this run needs {key}={want}")
+            raise CheckpointError(f"checkpoint {path} was saved with {key}={have}, this run needs {key}={want}")
     return data["payload"]
 
 
 def manifest(cfg, **extra) -> dict:
     """What produced an artefact: the command, seed, git commit and the given metrics."""
-    return {"command": "python run.py " + " ".join(sys.argv[1:]), "seed": int(cfg.seed),
-            "git_commit": code_commit(), **extra}
+    return {
+        "command": "python run.py " + " ".join(sys.argv[1:]),
+        "seed": int(cfg.seed),
+        "git_commit": code_commit(),
+        **extra,
+    }

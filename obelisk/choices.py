@@ -29,8 +29,7 @@ LOGGERS = ("wandb", "csv", "tensorboard", "none")
 WANDB_MODES = ("offline", "online")
 
 # The cell kinds, as configs name them, in the order of their codes 1..10 (``obelisk.env.cells``).
-CELL_NAMES = ("agent", "zombie", "cow", "angel", "stone", "diggable", "pickable", "killer", "fruit_tree",
-              "empty_tree")
+CELL_NAMES = ("agent", "zombie", "cow", "angel", "stone", "diggable", "pickable", "killer", "fruit_tree", "empty_tree")
 
 # Research probes (obelisk.research)
 PLANS = ("angel_door", "cow_door", "kill", "stay")  # scripted imagined trials (research.planned)

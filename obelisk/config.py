@@ -20,45 +20,102 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 import obelisk.schema  # noqa: F401  registers obelisk_schema, which conf/config.yaml names
-from obelisk.choices import (ACTIONS, ADVANTAGES, BASELINES, CELL_NAMES, DECODER_KERNELS, EVAL_MODES,
-                             GRADIENTS, KEEP_RULES, LOGGERS, OBS_LOSSES, STAGES, TRAIN_THINKING_MODES, WANDB_MODES)
+from obelisk.choices import (
+    ACTIONS,
+    ADVANTAGES,
+    BASELINES,
+    CELL_NAMES,
+    DECODER_KERNELS,
+    EVAL_MODES,
+    GRADIENTS,
+    KEEP_RULES,
+    LOGGERS,
+    OBS_LOSSES,
+    STAGES,
+    TRAIN_THINKING_MODES,
+    WANDB_MODES,
+)
 
 # -- value checks that types cannot express --------------------------------------
-AT_LEAST_ONE = ("curriculum.n_tasks", "curriculum.replicas", "curriculum.generate_every",
-                "train.episodes", "train.eval_every", "train.eval_envs", "train.checkpoint_every",
-                "train.log_every", "eval.n_envs", "agent.net.hidden_size",
-                *(f"worldmodel.{k}" for k in (
-                    "sizes.hidden_autoencoder", "sizes.hidden_predictor", "sizes.latent_bits",
-                    "autoencoder.steps", "autoencoder.batch_size", "predictor.steps",
-                    "predictor.batch_size", "data.n_tasks", "data.batch", "data.autoencoder_episodes",
-                    "data.predictor_episodes", "data.eval_episodes")))
-AT_LEAST_ZERO = ("curriculum.pretrain_episodes", "curriculum.keep_starting", "curriculum.warmup_episodes",
-                 "agent.loss.entropy_coeff", "agent.loss.critic_coeff",
-                 "worldmodel.autoencoder.reward_weight", "agent.loss.imagined_reward_coeff",
-                 "agent.loss.imagined_entropy_scale")
-ABOVE_ZERO = ("agent.optim.lr", "agent.loss.max_grad_norm", "worldmodel.autoencoder.lr",
-              "worldmodel.predictor.lr", "worldmodel.predictor.grad_clip")
-RANGES = {"env.dynamics.zombie_chase_p": (0, 1), "curriculum.replace_fraction": (0, 1),
-          "agent.loss.gamma": (0, 1), "agent.loss.lmbda": (0, 1),
-          "worldmodel.sizes.latent_bits": (1, 16),  # P's softmax has 2**latent_bits logits
-          "agent.net.egocentric_radius": (0, 8),  # 0: flat input; 8 sees the whole 9x9 world
-          "env.dynamics.regrow_steps": (0, 255)}  # the regrowth timers are uint8
+AT_LEAST_ONE = (
+    "curriculum.n_tasks",
+    "curriculum.replicas",
+    "curriculum.generate_every",
+    "train.episodes",
+    "train.eval_every",
+    "train.eval_envs",
+    "train.checkpoint_every",
+    "train.log_every",
+    "eval.n_envs",
+    "agent.net.hidden_size",
+    *(
+        f"worldmodel.{k}"
+        for k in (
+            "sizes.hidden_autoencoder",
+            "sizes.hidden_predictor",
+            "sizes.latent_bits",
+            "autoencoder.steps",
+            "autoencoder.batch_size",
+            "predictor.steps",
+            "predictor.batch_size",
+            "data.n_tasks",
+            "data.batch",
+            "data.autoencoder_episodes",
+            "data.predictor_episodes",
+            "data.eval_episodes",
+        )
+    ),
+)
+AT_LEAST_ZERO = (
+    "curriculum.pretrain_episodes",
+    "curriculum.keep_starting",
+    "curriculum.warmup_episodes",
+    "agent.loss.entropy_coeff",
+    "agent.loss.critic_coeff",
+    "worldmodel.autoencoder.reward_weight",
+    "agent.loss.imagined_reward_coeff",
+    "agent.loss.imagined_entropy_scale",
+)
+ABOVE_ZERO = (
+    "agent.optim.lr",
+    "agent.loss.max_grad_norm",
+    "worldmodel.autoencoder.lr",
+    "worldmodel.predictor.lr",
+    "worldmodel.predictor.grad_clip",
+)
+RANGES = {
+    "env.dynamics.zombie_chase_p": (0, 1),
+    "curriculum.replace_fraction": (0, 1),
+    "agent.loss.gamma": (0, 1),
+    "agent.loss.lmbda": (0, 1),
+    "worldmodel.sizes.latent_bits": (1, 16),  # P's softmax has 2**latent_bits logits
+    "agent.net.egocentric_radius": (0, 8),  # 0: flat input; 8 sees the whole 9x9 world
+    "env.dynamics.regrow_steps": (0, 255),
+}  # the regrowth timers are uint8
 
 
 def _choices() -> dict:
-    return {"stage": STAGES, "agent.loss.advantage": ADVANTAGES,
-            "agent.loss.gradient": GRADIENTS, "curriculum.baseline": BASELINES,
-            "logger.backend": LOGGERS, "logger.mode": WANDB_MODES,
-            "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES), "eval.actions": ACTIONS,
-            "train.keep": KEEP_RULES,
-            "worldmodel.sizes.decoder_kernel": DECODER_KERNELS, "worldmodel.autoencoder.obs_loss": OBS_LOSSES}
+    return {
+        "stage": STAGES,
+        "agent.loss.advantage": ADVANTAGES,
+        "agent.loss.gradient": GRADIENTS,
+        "curriculum.baseline": BASELINES,
+        "logger.backend": LOGGERS,
+        "logger.mode": WANDB_MODES,
+        "curriculum.warmup_thinking": (None, *TRAIN_THINKING_MODES),
+        "eval.actions": ACTIONS,
+        "train.keep": KEEP_RULES,
+        "worldmodel.sizes.decoder_kernel": DECODER_KERNELS,
+        "worldmodel.autoencoder.obs_loss": OBS_LOSSES,
+    }
 
 
 def _check_names(cfg: DictConfig) -> None:
     for name in cfg.curriculum.withheld:
         if name not in CELL_NAMES:
-            raise ValueError(f"curriculum.withheld holds {name!r}, not an element; "
-                             f"choose from {', '.join(sorted(CELL_NAMES))}")
+            raise ValueError(
+                f"curriculum.withheld holds {name!r}, not an element; choose from {', '.join(sorted(CELL_NAMES))}"
+            )
     # Imported here, as below: a config that needs no map or checkpoint is checked without torch.
     if cfg.curriculum.starting_tasks is not None or cfg.curriculum.warmup_tasks is not None:
         from obelisk.tasks.library import starting_tasks
@@ -71,8 +128,7 @@ def _check_names(cfg: DictConfig) -> None:
             raise ValueError(str(err).replace("starting_tasks", "warmup_tasks", 1)) from None
     for name in cfg.thinking.rewards:
         if name not in cfg.env.rewards:
-            raise ValueError(f"thinking.rewards.{name} is not a reward; "
-                             f"choose from {', '.join(cfg.env.rewards)}")
+            raise ValueError(f"thinking.rewards.{name} is not a reward; choose from {', '.join(cfg.env.rewards)}")
 
 
 def _check_device(name: str) -> None:
@@ -109,8 +165,10 @@ def _check_floats(cfg: DictConfig) -> None:
         if not _finite32(value):
             raise ValueError(f"{key}={value} is not a finite float32 (largest: 3.4e38)")
         if key.endswith(".lr") and not _finite32(value * ADAM_FIRST_STEP):
-            raise ValueError(f"{key}={value} is too large: Adam's first step, lr / (1 - beta1) = "
-                             f"{value * ADAM_FIRST_STEP:.3g}, is not a finite float32")
+            raise ValueError(
+                f"{key}={value} is too large: Adam's first step, lr / (1 - beta1) = "
+                f"{value * ADAM_FIRST_STEP:.3g}, is not a finite float32"
+            )
 
 
 def make_run_dir(path: str) -> None:
@@ -161,9 +219,11 @@ def validate(cfg: DictConfig) -> None:
         if value not in choices:
             raise ValueError(f"{key}={value!r} is unknown; choose one of {', '.join(map(str, choices))}")
     _check_floats(cfg)
-    for keys, bound, ok in ((AT_LEAST_ONE, ">= 1", lambda v: v >= 1),
-                            (AT_LEAST_ZERO, ">= 0", lambda v: v >= 0),
-                            (ABOVE_ZERO, "> 0", lambda v: v > 0)):
+    for keys, bound, ok in (
+        (AT_LEAST_ONE, ">= 1", lambda v: v >= 1),
+        (AT_LEAST_ZERO, ">= 0", lambda v: v >= 0),
+        (ABOVE_ZERO, "> 0", lambda v: v > 0),
+    ):
         for key in keys:
             if not ok(OmegaConf.select(cfg, key)):
                 raise ValueError(f"{key}={OmegaConf.select(cfg, key)} must be {bound}")
@@ -177,7 +237,7 @@ def validate(cfg: DictConfig) -> None:
     _check_names(cfg)
     _check_device(cfg.device)
     if cfg.stage == "benchmark" and cfg.get("benchmark") is not None:  # only it reads the group, whose
-        from obelisk.tasks.families.suite import check_config           # check loads TorchRL
+        from obelisk.tasks.families.suite import check_config  # check loads TorchRL
 
         check_config(cfg)
     if cfg.eval.task_file is not None:

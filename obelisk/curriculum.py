@@ -33,7 +33,6 @@ from obelisk.tasks import library
 from obelisk.tasks.task import Task
 
 
-
 def tile(tasks: Sequence[Task], n: int) -> list[Task]:
     """``n`` tasks cycling through ``tasks`` (100 from 10: each 10 times)."""
     return [tasks[i % len(tasks)] for i in range(n)]
@@ -76,22 +75,37 @@ class TaskPool:
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
-    def __init__(self, n_tasks: int = 100, replicas: int = 50, pretrain_episodes: int = 1000,
-                 generate_every: int = 10, replace_fraction: float = 0.1,
-                 withheld: Sequence[str] | None = DEFAULT_WITHHELD, baseline: str = "first_trial",
-                 keep_starting: int = 0, starting_tasks: Sequence[str] | None = None,
-                 warmup_episodes: int = 0, warmup_tasks: Sequence[str] | None = None,
-                 warmup_thinking: str | None = None, random_flip: bool = False, seed: int = 0):
+    def __init__(
+        self,
+        n_tasks: int = 100,
+        replicas: int = 50,
+        pretrain_episodes: int = 1000,
+        generate_every: int = 10,
+        replace_fraction: float = 0.1,
+        withheld: Sequence[str] | None = DEFAULT_WITHHELD,
+        baseline: str = "first_trial",
+        keep_starting: int = 0,
+        starting_tasks: Sequence[str] | None = None,
+        warmup_episodes: int = 0,
+        warmup_tasks: Sequence[str] | None = None,
+        warmup_thinking: str | None = None,
+        random_flip: bool = False,
+        seed: int = 0,
+    ):
         if baseline not in BASELINES:
             raise ValueError(f"curriculum.baseline={baseline!r} is unknown; choose from {', '.join(BASELINES)}")
         if n_tasks < 1 or replicas < 1 or generate_every < 1 or not 0 <= replace_fraction <= 1:
-            raise ValueError(f"bad curriculum settings: n_tasks={n_tasks}, replicas={replicas}, "
-                             f"generate_every={generate_every}, replace_fraction={replace_fraction}")
+            raise ValueError(
+                f"bad curriculum settings: n_tasks={n_tasks}, replicas={replicas}, "
+                f"generate_every={generate_every}, replace_fraction={replace_fraction}"
+            )
         if not 0 <= keep_starting <= n_tasks:
             raise ValueError(f"curriculum.keep_starting={keep_starting} must be between 0 and n_tasks={n_tasks}")
         if not 0 <= warmup_episodes <= pretrain_episodes or (warmup_episodes and not warmup_tasks):
-            raise ValueError(f"curriculum.warmup_episodes={warmup_episodes} needs warmup_tasks and must be "
-                             f"between 0 and pretrain_episodes={pretrain_episodes}")
+            raise ValueError(
+                f"curriculum.warmup_episodes={warmup_episodes} needs warmup_tasks and must be "
+                f"between 0 and pretrain_episodes={pretrain_episodes}"
+            )
         self.n_tasks, self.replicas, self.keep_starting = n_tasks, replicas, keep_starting
         self.pretrain_episodes, self.generate_every = pretrain_episodes, generate_every
         self.replace_fraction, self.baseline = replace_fraction, baseline
@@ -146,8 +160,7 @@ class TaskPool:
         return named
 
     @staticmethod
-    def score(trial_rewards: torch.Tensor, replicas: int,
-              reference: torch.Tensor | None = None) -> torch.Tensor:
+    def score(trial_rewards: torch.Tensor, replicas: int, reference: torch.Tensor | None = None) -> torch.Tensor:
         """Task scores ``[n_tasks]`` from true trial rewards ``[n_tasks * replicas, n_trials]``.
 
         The paper: "the difference between last-trial reward and first-trial reward,
@@ -168,8 +181,9 @@ class TaskPool:
         tensor([-0.5000,  0.2500])
         """
         if trial_rewards.dim() != 2 or trial_rewards.shape[0] % replicas:
-            raise ValueError(f"trial_rewards must be [n_tasks * {replicas}, n_trials], "
-                             f"got {tuple(trial_rewards.shape)}")
+            raise ValueError(
+                f"trial_rewards must be [n_tasks * {replicas}, n_trials], got {tuple(trial_rewards.shape)}"
+            )
         first = trial_rewards[:, 0] if reference is None else reference.reshape(-1)
         if first.shape != trial_rewards[:, 0].shape:
             raise ValueError(f"reference must be [{trial_rewards.shape[0]}], got {tuple(reference.shape)}")
@@ -184,9 +198,14 @@ class TaskPool:
             raise ValueError(f"got rewards for {self.scores.shape[0]} tasks, the pool has {self.n_tasks}")
         return self.scores
 
-    def replace(self, current_scores: torch.Tensor | None, candidates: Sequence[Task],
-                candidate_scores: torch.Tensor, fraction: float | None = None,
-                episode: int = -1) -> list[int]:
+    def replace(
+        self,
+        current_scores: torch.Tensor | None,
+        candidates: Sequence[Task],
+        candidate_scores: torch.Tensor,
+        fraction: float | None = None,
+        episode: int = -1,
+    ) -> list[int]:
         """Swap the lowest-scoring ``fraction`` of the pool for the best candidates.
 
         ``current_scores`` (None: the latest ``observe``) scores the current tasks;
@@ -199,20 +218,26 @@ class TaskPool:
         current = (self.scores if current_scores is None else current_scores).float()
         candidate_scores = candidate_scores.float()
         if current.shape != (self.n_tasks,) or candidate_scores.shape != (len(candidates),):
-            raise ValueError(f"need {self.n_tasks} current and {len(candidates)} candidate scores, "
-                             f"got {tuple(current.shape)} and {tuple(candidate_scores.shape)}")
+            raise ValueError(
+                f"need {self.n_tasks} current and {len(candidates)} candidate scores, "
+                f"got {tuple(current.shape)} and {tuple(candidate_scores.shape)}"
+            )
         check_not_withheld(candidates, self.guarded)
         fraction = self.replace_fraction if fraction is None else fraction
         k = min(round(fraction * self.n_tasks), len(candidates), self.n_tasks - self.keep_starting)
         ranked = torch.argsort(current, stable=True).tolist()
         worst = [slot for slot in ranked if slot >= self.keep_starting][:k]
         best = torch.argsort(candidate_scores, descending=True, stable=True)[:k].tolist()
-        self.history.append({
-            "episode": episode, "slots": worst,
-            "removed": [self.tasks[i].name for i in worst],
-            "removed_scores": [float(current[i]) for i in worst],
-            "added": [candidates[j].name for j in best],
-            "added_scores": [float(candidate_scores[j]) for j in best]})
+        self.history.append(
+            {
+                "episode": episode,
+                "slots": worst,
+                "removed": [self.tasks[i].name for i in worst],
+                "removed_scores": [float(current[i]) for i in worst],
+                "added": [candidates[j].name for j in best],
+                "added_scores": [float(candidate_scores[j]) for j in best],
+            }
+        )
         self.scores = current.clone()
         for slot, j in zip(worst, best):
             self.tasks[slot] = candidates[j]
@@ -223,22 +248,34 @@ class TaskPool:
     def state_dict(self) -> dict:
         """Everything to resume: tasks as ASCII (with names and reward scales), scores, history,
         the generator."""
-        return {"tasks": [t.to_ascii() for t in self.tasks], "names": [t.name for t in self.tasks],
-                "reward_scales": [t.reward_scale for t in self.tasks],
-                "fruit_scales": [t.fruit_scale for t in self.tasks],
-                "angel_kill_scales": [t.angel_kill_scale for t in self.tasks],
-                "scores": self.scores.clone(), "history": [dict(e) for e in self.history],
-                "generated": self.generated, "rng_state": self.rng.get_state(),
-                "withheld": list(self.withheld)}
+        return {
+            "tasks": [t.to_ascii() for t in self.tasks],
+            "names": [t.name for t in self.tasks],
+            "reward_scales": [t.reward_scale for t in self.tasks],
+            "fruit_scales": [t.fruit_scale for t in self.tasks],
+            "angel_kill_scales": [t.angel_kill_scale for t in self.tasks],
+            "scores": self.scores.clone(),
+            "history": [dict(e) for e in self.history],
+            "generated": self.generated,
+            "rng_state": self.rng.get_state(),
+            "withheld": list(self.withheld),
+        }
 
     def load_state_dict(self, state: dict) -> None:
         """Restore a ``state_dict``; refuses tasks holding this pool's withheld combination."""
         ones = [1.0] * len(state["tasks"])  # older checkpoints: all 1
-        scales = zip(state.get("reward_scales", ones), state.get("fruit_scales", ones),
-                     state.get("angel_kill_scales", ones))
-        tasks = [with_fields(Task.from_ascii(text, name=name), reward_scale=float(scale),
-                             fruit_scale=float(fruit), angel_kill_scale=float(angel))
-                 for text, name, (scale, fruit, angel) in zip(state["tasks"], state["names"], scales)]
+        scales = zip(
+            state.get("reward_scales", ones), state.get("fruit_scales", ones), state.get("angel_kill_scales", ones)
+        )
+        tasks = [
+            with_fields(
+                Task.from_ascii(text, name=name),
+                reward_scale=float(scale),
+                fruit_scale=float(fruit),
+                angel_kill_scale=float(angel),
+            )
+            for text, name, (scale, fruit, angel) in zip(state["tasks"], state["names"], scales)
+        ]
         self.set_tasks(tasks)
         self.scores = torch.as_tensor(state["scores"], dtype=torch.float32).clone()
         self.history = [dict(e) for e in state["history"]]

@@ -25,8 +25,9 @@ def check_device(name: str) -> None:
         raise ValueError(f"device={name!r} is not available: this torch ({torch.__version__}) has no CUDA")
     count = torch.cuda.device_count()
     if count == 0 or (device.index or 0) >= count:
-        raise ValueError(f"device={name!r} is not available: this torch ({torch.__version__}) sees "
-                         f"{count} CUDA device(s)")
+        raise ValueError(
+            f"device={name!r} is not available: this torch ({torch.__version__}) sees {count} CUDA device(s)"
+        )
 
 
 def resolve_device(name: str) -> torch.device:

@@ -22,14 +22,27 @@ from obelisk.tasks.families.family import Family
 from obelisk.thinking import ThinkingEnv, make_thinking_env
 
 # What the A2C loss reads (``embed`` with its graph when the episode is played with gradients).
-LOSS_KEYS = ("observation", "embed", "action", "is_init", "recurrent_state_h", "recurrent_state_c",
-             ("next", "reward"), ("next", "done"), ("next", "terminated"), ("next", "truncated"),
-             ("next", "trial_return"), ("next", "trial_door_open"), ("next", "perceived_reward"))
+LOSS_KEYS = (
+    "observation",
+    "embed",
+    "action",
+    "is_init",
+    "recurrent_state_h",
+    "recurrent_state_c",
+    ("next", "reward"),
+    ("next", "done"),
+    ("next", "terminated"),
+    ("next", "truncated"),
+    ("next", "trial_return"),
+    ("next", "trial_door_open"),
+    ("next", "perceived_reward"),
+)
 SUMMARY_KEYS = (("next", "trial_return"), ("next", "trial_door_open"))
 
 
-def play_episode(env: EnvBase, policy, n_steps: int, keep=LOSS_KEYS,
-                 exploration=ExplorationType.RANDOM, grad: bool = False) -> TensorDictBase:
+def play_episode(
+    env: EnvBase, policy, n_steps: int, keep=LOSS_KEYS, exploration=ExplorationType.RANDOM, grad: bool = False
+) -> TensorDictBase:
     """``[B, n_steps]`` tensordict of the ``keep`` keys of an episode from ``env.reset()``.
 
     ``grad=True`` keeps the policy's autograd graph (a loss can then backpropagate
@@ -45,8 +58,15 @@ def play_episode(env: EnvBase, policy, n_steps: int, keep=LOSS_KEYS,
     return torch.stack(steps, dim=len(env.batch_size))
 
 
-def play(env: EnvBase, agent, n_steps: int, keep=LOSS_KEYS, exploration=ExplorationType.RANDOM,
-         grad: bool = False, fast: bool = True) -> TensorDictBase:
+def play(
+    env: EnvBase,
+    agent,
+    n_steps: int,
+    keep=LOSS_KEYS,
+    exploration=ExplorationType.RANDOM,
+    grad: bool = False,
+    fast: bool = True,
+) -> TensorDictBase:
     """``play_episode`` with ``agent.policy``, or the same episode on plain tensors
     (``obelisk.fast_episode``) when ``fast`` and that path plays this env and agent."""
     if fast and fast_episode.supports(env, agent, keep, exploration):
@@ -54,13 +74,15 @@ def play(env: EnvBase, agent, n_steps: int, keep=LOSS_KEYS, exploration=Explorat
             return fast_episode.play_fast(env, agent, n_steps, keep, grad)
     return play_episode(env, agent.policy, n_steps, keep, exploration, grad)
 
+
 # How the agent picks its actions: ``sample`` from its policy (as in training, the default) or
 # take its ``mode``, the most likely action (a diagnostic: how much of a miss is sampling noise).
 EXPLORATION = {"sample": ExplorationType.RANDOM, "mode": ExplorationType.MODE}
 
 
-def thinking_env(real: GridWorldEnv, thinking: ThinkingConfig, seed: int, worldmodel=None,
-                 decoy_shift: int = 0) -> ThinkingEnv:
+def thinking_env(
+    real: GridWorldEnv, thinking: ThinkingConfig, seed: int, worldmodel=None, decoy_shift: int = 0
+) -> ThinkingEnv:
     """The ThinkingEnv over ``real`` that ``thinking`` describes: training, evaluation and
     ``watch`` all build theirs here, so each honours every option the same way."""
     if thinking.probes.active():
@@ -71,10 +93,14 @@ def thinking_env(real: GridWorldEnv, thinking: ThinkingConfig, seed: int, worldm
 def label(thinking: ThinkingConfig) -> str:
     """A short name of how ``thinking`` thinks, for tables: ``simulator+blank``, ``simulator+plan:kill``."""
     probes = thinking.probes
-    return (thinking.mode + ("+blank" if thinking.blank else "") + ("+decoy" if probes.decoy else "")
-            + ("" if thinking.reveal_real_trial else "+unrevealed")
-            + (f"+plan:{probes.plan}" if probes.plan else "")
-            + (f"+hide:{','.join(probes.hide)}" if probes.hide else ""))
+    return (
+        thinking.mode
+        + ("+blank" if thinking.blank else "")
+        + ("+decoy" if probes.decoy else "")
+        + ("" if thinking.reveal_real_trial else "+unrevealed")
+        + (f"+plan:{probes.plan}" if probes.plan else "")
+        + (f"+hide:{','.join(probes.hide)}" if probes.hide else "")
+    )
 
 
 @torch.no_grad()
@@ -85,14 +111,25 @@ def run_episode(agent, env, seed: int, actions: str = "sample", fast: bool = Tru
         raise ValueError(f"eval.actions={actions!r}: must be one of {', '.join(EXPLORATION)}")
     torch.manual_seed(seed)
     env.set_seed(seed)
-    episode = play(agent.wrap_env(env), agent, env.total_steps, keep=SUMMARY_KEYS,
-                   exploration=EXPLORATION[actions], fast=fast)
+    episode = play(
+        agent.wrap_env(env), agent, env.total_steps, keep=SUMMARY_KEYS, exploration=EXPLORATION[actions], fast=fast
+    )
     return episode["next"][:, -1]
 
 
-def evaluate(agent, env_cfg: dict, thinking: ThinkingConfig, n_envs: int, seed: int,
-             task: Task | list[Task] | None = None, worldmodel=None, device="cpu",
-             actions: str = "sample", fast: bool = True, family: Family | None = None) -> dict:
+def evaluate(
+    agent,
+    env_cfg: dict,
+    thinking: ThinkingConfig,
+    n_envs: int,
+    seed: int,
+    task: Task | list[Task] | None = None,
+    worldmodel=None,
+    device="cpu",
+    actions: str = "sample",
+    fast: bool = True,
+    family: Family | None = None,
+) -> dict:
     """Run ``n_envs`` copies of ``task`` (default: the test task, randomly flipped) once
     (``fast``: on plain tensors where ``obelisk.fast_episode`` can).
 
@@ -111,8 +148,9 @@ def evaluate(agent, env_cfg: dict, thinking: ThinkingConfig, n_envs: int, seed: 
     """
     tasks = task if isinstance(task, list) else [task or test_task()]
     replicas = max(1, n_envs // len(tasks))
-    real = GridWorldEnv(tasks, replicas=replicas, seed=seed, device=device,
-                        random_flip=[t.name for t in tasks] == ["test"], **env_cfg)
+    real = GridWorldEnv(
+        tasks, replicas=replicas, seed=seed, device=device, random_flip=[t.name for t in tasks] == ["test"], **env_cfg
+    )
     env = thinking_env(real, thinking, seed, worldmodel, decoy_shift=replicas if len(tasks) > 1 else 0)
     has_door = bool(real.has_angel_door().all())
     recorder = env.recorder = OutcomeRecorder() if has_door else None
@@ -123,14 +161,14 @@ def evaluate(agent, env_cfg: dict, thinking: ThinkingConfig, n_envs: int, seed: 
         "thinking": label(thinking) + ("+mode actions" if actions == "mode" else ""),
         "n_envs": real.batch_size[0],
         "trial_reward": [round(v, 4) for v in final["trial_return"].mean(0).tolist()],
-        "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()]
-                      if has_door else None),
+        "door_open": ([round(v, 4) for v in final["trial_door_open"].float().mean(0).tolist()] if has_door else None),
         "trial_reward_se": [round(v, 4) for v in _standard_error(returns).tolist()],
         "real_minus_first": [round(float(gain.mean()), 4), round(float(_standard_error(gain)), 4)],
         "outcomes": recorder.summary() if recorder is not None else None,
         "door_after_imagined": door_after_imagined(final["trial_door_open"]) if has_door else None,
-        "door_by_side": (door_by_side(final["trial_door_open"], real.flipped())
-                         if has_door and real.random_flip else None),
+        "door_by_side": (
+            door_by_side(final["trial_door_open"], real.flipped()) if has_door and real.random_flip else None
+        ),
     }
     if family is not None:
         marks = torch.stack([family.marks(t.rows) for t in tasks]).repeat_interleave(replicas, 0)
@@ -146,9 +184,11 @@ def door_by_side(door_open: torch.Tensor, flipped: torch.Tensor) -> dict:
     >>> door_by_side(opened, flipped=torch.tensor([False, False, True]))
     {'as_drawn': [[0.5, 1.0], 2], 'mirrored': [[0.0, 0.0], 1]}
     """
+
     def share(mask):
         n = int(mask.sum())
         return [[round(v, 4) for v in door_open[mask].float().mean(0).tolist()] if n else None, n]
+
     return {"as_drawn": share(~flipped), "mirrored": share(flipped)}
 
 
@@ -167,6 +207,7 @@ def door_after_imagined(door_open: torch.Tensor) -> dict | None:
     def share(mask):
         n = int(mask.sum())
         return [round(float(real[mask].mean()), 4) if n else None, n]
+
     return {"opened": share(imagined), "not_opened": share(~imagined)}
 
 

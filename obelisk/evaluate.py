@@ -41,15 +41,22 @@ def load_models(cfg, agent=None, worldmodel=None, device="cpu", need_worldmodel:
 def results_table(results: list[dict]) -> str:
     """A markdown table: one row per imagination, trial rewards and P(door open) per trial."""
     n = max(len(r["trial_reward"]) for r in results)
-    head = (["thinking"] + [f"reward t{k + 1}" for k in range(n)] + [f"door t{k + 1}" for k in range(n)]
-            + [f"t{n} - t1 (± s.e.)"])
+    head = (
+        ["thinking"]
+        + [f"reward t{k + 1}" for k in range(n)]
+        + [f"door t{k + 1}" for k in range(n)]
+        + [f"t{n} - t1 (± s.e.)"]
+    )
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in results:
         pad = [None] * (n - len(r["trial_reward"]))  # fewer trials (thinking=none): the last is the real one
         doors = pad + (r["door_open"] or [None] * len(r["trial_reward"]))
-        cells = [r["thinking"]] + ["n/a" if v is None else f"{v:.2f}" for v in pad + r["trial_reward"]] + \
-            ["n/a" if v is None else f"{v:.3f}" for v in doors] + \
-            ["{:+.2f} ± {:.2f}".format(*r["real_minus_first"]) if "real_minus_first" in r else "n/a"]
+        cells = (
+            [r["thinking"]]
+            + ["n/a" if v is None else f"{v:.2f}" for v in pad + r["trial_reward"]]
+            + ["n/a" if v is None else f"{v:.3f}" for v in doors]
+            + ["{:+.2f} ± {:.2f}".format(*r["real_minus_first"]) if "real_minus_first" in r else "n/a"]
+        )
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows) + "\n" + repeats_table(results) + sides_table(results) + outcomes_table(results)
 
@@ -61,8 +68,10 @@ def sides_table(results: list[dict]) -> str:
         return ""
     lines = ["", "| thinking | P(door) per trial, map as drawn (envs) | mirrored (envs) |", "|---|---|---|"]
     for r in rows:
-        cells = [f"{'n/a' if p is None else ' / '.join(f'{v:.3f}' for v in p)} ({n})"
-                 for p, n in (r["door_by_side"]["as_drawn"], r["door_by_side"]["mirrored"])]
+        cells = [
+            f"{'n/a' if p is None else ' / '.join(f'{v:.3f}' for v in p)} ({n})"
+            for p, n in (r["door_by_side"]["as_drawn"], r["door_by_side"]["mirrored"])
+        ]
         lines.append("| " + " | ".join([r["thinking"]] + cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -72,11 +81,16 @@ def repeats_table(results: list[dict]) -> str:
     rows = [r for r in results if r.get("door_after_imagined")]
     if not rows:
         return ""
-    lines = ["", "| thinking | P(real door \\| opened while thinking) (envs) | P(real door \\| not) (envs) |",
-             "|---|---|---|"]
+    lines = [
+        "",
+        "| thinking | P(real door \\| opened while thinking) (envs) | P(real door \\| not) (envs) |",
+        "|---|---|---|",
+    ]
     for r in rows:
-        cells = [f"{'n/a' if p is None else f'{p:.3f}'} ({n})" for p, n in
-                 (r["door_after_imagined"]["opened"], r["door_after_imagined"]["not_opened"])]
+        cells = [
+            f"{'n/a' if p is None else f'{p:.3f}'} ({n})"
+            for p, n in (r["door_after_imagined"]["opened"], r["door_after_imagined"]["not_opened"])
+        ]
         lines.append("| " + " | ".join([r["thinking"]] + cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -86,15 +100,20 @@ def outcomes_table(results: list[dict]) -> str:
     rows = [r for r in results if r.get("outcomes")]
     if not rows:
         return ""
-    head = ["thinking", "trial"] + list(OUTCOMES) + ["zombies left", "door dug at step", "zombies left, door dug",
-                                                     "agent at the door, door dug"]
+    head = (
+        ["thinking", "trial"]
+        + list(OUTCOMES)
+        + ["zombies left", "door dug at step", "zombies left, door dug", "agent at the door, door dug"]
+    )
     lines = ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         out = r["outcomes"]
         for k, left in enumerate(out["zombies_left"]):
             shares = [f"{out[name][k]:.3f}" for name in OUTCOMES]
-            dug = [f"{out[name][k]:.2f}" if out.get(name) and out[name][k] is not None else "-"
-                   for name in ("door_step", "zombies_left_door_dug", "at_door_door_dug")]
+            dug = [
+                f"{out[name][k]:.2f}" if out.get(name) and out[name][k] is not None else "-"
+                for name in ("door_step", "zombies_left_door_dug", "at_door_door_dug")
+            ]
             lines.append("| " + " | ".join([r["thinking"], str(k + 1)] + shares + [f"{left:.2f}"] + dug) + " |")
     return "\n".join(lines) + "\n"
 
@@ -119,8 +138,9 @@ def mode_thinking(thinking: ThinkingConfig, mode: str) -> ThinkingConfig:
     ``decoy`` are simulator thinking that shows nothing, or another task of the pool."""
     if mode == thinking.mode:
         return thinking
-    plain = dataclasses.replace(thinking, rewards={k: None for k in thinking.rewards}, blank=False,
-                                probes=ProbesConfig())
+    plain = dataclasses.replace(
+        thinking, rewards={k: None for k in thinking.rewards}, blank=False, probes=ProbesConfig()
+    )
     if mode == "blank":
         return dataclasses.replace(plain, mode="simulator", blank=True)
     if mode == "decoy":
@@ -148,8 +168,9 @@ def results_for_logger(results: list[dict]) -> tuple[dict, list[str], list[list]
     return summary, ["thinking", "trial", "reward", "door_open"], rows
 
 
-def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu", logger=None,
-                   progress: Callable[..., tqdm] = tqdm) -> dict:
+def evaluate_stage(
+    cfg, modes, agent=None, worldmodel=None, device="cpu", logger=None, progress: Callable[..., tqdm] = tqdm
+) -> dict:
     """Evaluate each imagination in ``modes``, one tick of a ``progress`` bar each; writes
     ``results.json``, ``results.md`` and ``trials.png``, and gives them to ``logger`` (a RunLogger).
 
@@ -164,9 +185,19 @@ def evaluate_stage(cfg, modes, agent=None, worldmodel=None, device="cpu", logger
     with progress(total=len(modes), desc="evaluate", unit="mode") as bar:
         for mode in modes:
             bar.set_postfix_str(mode)
-            results.append(evaluate(agent, env_cfg, mode_thinking(thinking, mode), cfg.eval.n_envs,
-                                    seed=int(cfg.seed), task=task, worldmodel=worldmodel, device=device,
-                                    actions=cfg.eval.actions))
+            results.append(
+                evaluate(
+                    agent,
+                    env_cfg,
+                    mode_thinking(thinking, mode),
+                    cfg.eval.n_envs,
+                    seed=int(cfg.seed),
+                    task=task,
+                    worldmodel=worldmodel,
+                    device=device,
+                    actions=cfg.eval.actions,
+                )
+            )
             bar.update(1)
     out = results[0] if len(results) == 1 else {"results": results}
     with open(os.path.join(cfg.run_dir, "results.json"), "w") as f:

@@ -31,8 +31,16 @@ from obelisk.thinking import ThinkingEnv
 
 FIELD = lambda index: index - FIELDS.start  # noqa: E731  (a column of the fields after the binary obs)
 ROOT_KEYS = ("observation", "embed", "action", "is_init", "recurrent_state_h", "recurrent_state_c")
-NEXT_KEYS = ("reward", "done", "terminated", "truncated", "trial_return", "trial_door_open",
-             "perceived_reward", "true_reward")
+NEXT_KEYS = (
+    "reward",
+    "done",
+    "terminated",
+    "truncated",
+    "trial_return",
+    "trial_door_open",
+    "perceived_reward",
+    "true_reward",
+)
 PRODUCED = {(key,) for key in ROOT_KEYS} | {("next", key) for key in NEXT_KEYS}
 
 
@@ -47,8 +55,12 @@ def supports(env: EnvBase, agent, keep, exploration) -> bool:
     if type(think) is not ThinkingEnv or exploration != ExplorationType.RANDOM:
         return False
     inner = (think.real, think.imagination, think.shadow)
-    return (all(e is None or type(e) is GridWorldEnv for e in inner) and isinstance(agent, LSTMActorCritic)
-            and agent.view is None and all((k if isinstance(k, tuple) else (k,)) in PRODUCED for k in keep))
+    return (
+        all(e is None or type(e) is GridWorldEnv for e in inner)
+        and isinstance(agent, LSTMActorCritic)
+        and agent.view is None
+        and all((k if isinstance(k, tuple) else (k,)) in PRODUCED for k in keep)
+    )
 
 
 def sample_action(logits: torch.Tensor) -> torch.Tensor:
@@ -88,11 +100,11 @@ class StepInputs:
         fields = self.action_rows.index_select(0, action).add_(self.step_rows[t])
         fields[:, FIELD(C.PREV_REWARD)] = reward
         if self.blank and self.thinks(t, self.trial_steps):
-            obs[:, :FIELDS.start] = 0.0
-            obs[:, FIELDS.start:] = fields
+            obs[:, : FIELDS.start] = 0.0
+            obs[:, FIELDS.start :] = fields
             return obs
-        rules.binary_planes(world.grid, out=obs[:, :C.CARRIED_SLICE.start])
-        obs[:, C.CARRIED_SLICE.start:] = torch.cat([rules.carried_one_hot(world.carried), fields], dim=1)
+        rules.binary_planes(world.grid, out=obs[:, : C.CARRIED_SLICE.start])
+        obs[:, C.CARRIED_SLICE.start :] = torch.cat([rules.carried_one_hot(world.carried), fields], dim=1)
         return obs
 
 
@@ -112,8 +124,10 @@ def play_fast(env: EnvBase, agent, n_steps: int, keep, grad: bool = False) -> Te
     think = thinking_of(env)
     lstm, head = agent.lstm.lstm, agent.actor.module[0].module
     inputs, batch = StepInputs(think, n_steps), think.batch_size[0]
-    record = {key: [] for key in ("observation", "embed", "action", "h", "c", "perceived", "true",
-                                  "trial_return", "trial_door_open")}
+    record = {
+        key: []
+        for key in ("observation", "embed", "action", "h", "c", "perceived", "true", "trial_return", "trial_door_open")
+    }
     real = []
     with torch.set_grad_enabled(grad):
         think.reset()
@@ -130,10 +144,15 @@ def play_fast(env: EnvBase, agent, n_steps: int, keep, grad: bool = False) -> Te
             action = sample_action(head(embed))
             reward, true_reward, was_real = think.advance(action)
             real.append(was_real)
-            for key, value in (("observation", obs), ("embed", embed), ("action", action),
-                               ("perceived", reward), ("true", true_reward),
-                               ("trial_return", think._returns.clone()),
-                               ("trial_door_open", think._door_open.clone())):
+            for key, value in (
+                ("observation", obs),
+                ("embed", embed),
+                ("action", action),
+                ("perceived", reward),
+                ("true", true_reward),
+                ("trial_return", think._returns.clone()),
+                ("trial_door_open", think._door_open.clone()),
+            ):
                 record[key].append(value)
     return assemble(record, real, think, keep)
 
@@ -143,23 +162,31 @@ def assemble(record: dict, real: list[bool], think: ThinkingEnv, keep) -> Tensor
     batch, steps, device = think.batch_size[0], len(real), think.device
     stack = lambda key: torch.stack(record[key], dim=1)  # noqa: E731
     wanted = {k if isinstance(k, tuple) else (k,) for k in keep}
-    root = {"embed": stack, "observation": stack,
-            "action": lambda _: torch.nn.functional.one_hot(stack("action"), C.N_ACTIONS),
-            "is_init": lambda _: torch.arange(steps, device=device).eq(0).expand(batch, steps).unsqueeze(-1),
-            "recurrent_state_h": lambda _: stack("h").unsqueeze(2),
-            "recurrent_state_c": lambda _: stack("c").unsqueeze(2)}
-    out = TensorDict({key: make(key) for key, make in root.items() if (key,) in wanted},
-                     batch_size=[batch, steps], device=device)
+    root = {
+        "embed": stack,
+        "observation": stack,
+        "action": lambda _: torch.nn.functional.one_hot(stack("action"), C.N_ACTIONS),
+        "is_init": lambda _: torch.arange(steps, device=device).eq(0).expand(batch, steps).unsqueeze(-1),
+        "recurrent_state_h": lambda _: stack("h").unsqueeze(2),
+        "recurrent_state_c": lambda _: stack("c").unsqueeze(2),
+    }
+    out = TensorDict(
+        {key: make(key) for key, make in root.items() if (key,) in wanted}, batch_size=[batch, steps], device=device
+    )
     perceived = stack("perceived").unsqueeze(-1)
     done = (torch.arange(1, steps + 1, device=device) >= think.total_steps).view(1, -1, 1).expand(batch, -1, -1)
     was_real = torch.tensor(real, device=device).view(1, -1, 1)
     done = done.contiguous()
-    later = {"reward": lambda: torch.where(was_real, perceived, torch.zeros((), device=device)),
-             "done": lambda: done, "terminated": lambda: done.clone(),
-             "truncated": lambda: torch.zeros_like(done), "perceived_reward": lambda: perceived,
-             "true_reward": lambda: stack("true").unsqueeze(-1),
-             "trial_return": lambda: stack("trial_return"),
-             "trial_door_open": lambda: stack("trial_door_open")}
+    later = {
+        "reward": lambda: torch.where(was_real, perceived, torch.zeros((), device=device)),
+        "done": lambda: done,
+        "terminated": lambda: done.clone(),
+        "truncated": lambda: torch.zeros_like(done),
+        "perceived_reward": lambda: perceived,
+        "true_reward": lambda: stack("true").unsqueeze(-1),
+        "trial_return": lambda: stack("trial_return"),
+        "trial_door_open": lambda: stack("trial_door_open"),
+    }
     for key, make in later.items():
         if ("next", key) in wanted:
             out["next", key] = make()

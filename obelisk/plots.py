@@ -52,9 +52,11 @@ def plot_training_curve(csv_root: str, path: str, pretrain_episodes: int | None 
     """Figure 4: the reward of trial 1 (thinking) and the last trial (real) over training, on the
     validation maps of the paper's family (``obelisk.train.metrics``: training never sees a test map)."""
     fig, ax = plt.subplots(figsize=(6, 3.4))
-    for key, label in (("eval/trial1_reward", "trial 1 (first thinking trial)"),
-                       ("eval/trial4_reward", "trial 4 (real)"),
-                       ("eval/blank_real_reward", "trial 4 after blank thinking")):
+    for key, label in (
+        ("eval/trial1_reward", "trial 1 (first thinking trial)"),
+        ("eval/trial4_reward", "trial 4 (real)"),
+        ("eval/blank_real_reward", "trial 4 after blank thinking"),
+    ):
         steps, values = read_scalar(csv_root, key)
         if steps:  # runs before the blank evaluation existed have no such log
             ax.plot(steps, values, label=label, linestyle=":" if "blank" in key else "-")
@@ -71,8 +73,19 @@ def plot_training_curve(csv_root: str, path: str, pretrain_episodes: int | None 
 
 # One colour per cell code (empty, agent, zombie, cow, angel, stone, diggable, pickable,
 # killer, fruit tree, empty tree).
-CELL_COLOURS = ["#ffffff", "#1f77b4", "#2ca02c", "#8c564b", "#e377c2", "#7f7f7f", "#c49c94",
-                "#bcbd22", "#d62728", "#17becf", "#9edae5"]
+CELL_COLOURS = [
+    "#ffffff",
+    "#1f77b4",
+    "#2ca02c",
+    "#8c564b",
+    "#e377c2",
+    "#7f7f7f",
+    "#c49c94",
+    "#bcbd22",
+    "#d62728",
+    "#17becf",
+    "#9edae5",
+]
 
 
 def animate_trials(recorder, n_thinking: int, path: str, fps: int = 3) -> str:

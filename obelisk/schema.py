@@ -124,8 +124,7 @@ class ThinkingConfig:
     n_thinking_trials: int = 3
     trial_steps: int = 30
     # Rewards inside the imagination only (the paper's Table 2); None: as in the env.
-    rewards: Dict[str, Optional[float]] = field(
-        default_factory=lambda: {f.name: None for f in fields(RewardsConfig)})
+    rewards: Dict[str, Optional[float]] = field(default_factory=lambda: {f.name: None for f in fields(RewardsConfig)})
     blank: bool = False  # imagined trials show all-zero observations (a control)
     # The agent input tells imagined from real trials (the last-trial flag, the time of episode),
     # as in the paper; false: each imagined trial is shown as the real trial's same step.
@@ -136,21 +135,23 @@ class ThinkingConfig:
     probes: ProbesConfig = field(default_factory=ProbesConfig)
 
     def __post_init__(self) -> None:
-        for key, value, choices in (("mode", self.mode, IMAGINATIONS),
-                                    ("train_mode", self.train_mode, TRAIN_THINKING_MODES),
-                                    ("binarise", self.binarise, BINARISATIONS),
-                                    ("probes.plan", self.probes.plan, (None, *PLANS))):
+        for key, value, choices in (
+            ("mode", self.mode, IMAGINATIONS),
+            ("train_mode", self.train_mode, TRAIN_THINKING_MODES),
+            ("binarise", self.binarise, BINARISATIONS),
+            ("probes.plan", self.probes.plan, (None, *PLANS)),
+        ):
             if value not in choices:
-                raise ValueError(f"thinking.{key}={value!r} is unknown; "
-                                 f"choose one of {', '.join(map(str, choices))}")
-        for key, value, low in (("n_thinking_trials", self.n_thinking_trials, 0),
-                                ("trial_steps", self.trial_steps, 1)):
+                raise ValueError(f"thinking.{key}={value!r} is unknown; choose one of {', '.join(map(str, choices))}")
+        for key, value, low in (("n_thinking_trials", self.n_thinking_trials, 0), ("trial_steps", self.trial_steps, 1)):
             if not value >= low:
                 raise ValueError(f"thinking.{key}={value} must be >= {low}")
         unknown = [name for name in self.probes.hide if name not in CELL_NAMES]
         if unknown:
-            raise ValueError(f"thinking.probes.hide holds {', '.join(map(repr, unknown))}, not a cell; "
-                             f"choose from {', '.join(sorted(CELL_NAMES))}")
+            raise ValueError(
+                f"thinking.probes.hide holds {', '.join(map(repr, unknown))}, not a cell; "
+                f"choose from {', '.join(sorted(CELL_NAMES))}"
+            )
         if self.probes.active() and self.mode != "simulator":
             raise ValueError(f"thinking.probes need thinking.mode=simulator, not {self.mode}")
 
@@ -163,7 +164,7 @@ class ThinkingConfig:
 class LoggerConfig:
     backend: str = MISSING
     csv: bool = MISSING
-    mode: str = "offline"     # wandb only
+    mode: str = "offline"  # wandb only
     project: str = "obelisk"  # wandb only
 
 

@@ -26,8 +26,14 @@ def _group_and_name(run_dir: str) -> tuple[str, str]:
 
 def make_logger(cfg: DictConfig) -> RunLogger:
     group, name = _group_and_name(cfg.run_dir)
-    return RunLogger(OmegaConf.to_container(cfg.logger), cfg.run_dir,
-                     OmegaConf.to_container(cfg, resolve=True), group, name, resume=cfg.resume)
+    return RunLogger(
+        OmegaConf.to_container(cfg.logger),
+        cfg.run_dir,
+        OmegaConf.to_container(cfg, resolve=True),
+        group,
+        name,
+        resume=cfg.resume,
+    )
 
 
 def _train_agent(cfg: DictConfig, logger: RunLogger):
@@ -42,8 +48,9 @@ def _train_agent(cfg: DictConfig, logger: RunLogger):
     if os.path.isdir(os.path.join(cfg.run_dir, "csv")):  # Figure 4, from the evaluation logs
         from obelisk.plots import plot_training_curve
 
-        plot_training_curve(os.path.join(cfg.run_dir, "csv"), os.path.join(cfg.run_dir, "figure4.png"),
-                            cfg.curriculum.pretrain_episodes)
+        plot_training_curve(
+            os.path.join(cfg.run_dir, "csv"), os.path.join(cfg.run_dir, "figure4.png"), cfg.curriculum.pretrain_episodes
+        )
     return trainer.agent, {"agent": path, "episodes": trainer.episode}
 
 
@@ -62,8 +69,15 @@ def _evaluate(cfg: DictConfig, logger: RunLogger, modes, agent=None, worldmodel=
     from obelisk.evaluate import evaluate_stage
     from obelisk.device import resolve_device
 
-    return evaluate_stage(cfg, modes, agent=agent, worldmodel=worldmodel,
-                          device=resolve_device(cfg.device), logger=logger, progress=progress_bar)
+    return evaluate_stage(
+        cfg,
+        modes,
+        agent=agent,
+        worldmodel=worldmodel,
+        device=resolve_device(cfg.device),
+        logger=logger,
+        progress=progress_bar,
+    )
 
 
 def stage_train_agent(cfg: DictConfig, logger: RunLogger) -> dict:
@@ -82,8 +96,7 @@ def stage_all(cfg: DictConfig, logger: RunLogger) -> dict:
     """The main job: train the agent, then the world model, then evaluate every imagination."""
     agent, _ = _train_agent(cfg, logger)
     model, _ = _train_worldmodel(cfg, logger, agent)
-    modes = [cfg.thinking.mode] + [m for m in ("simulator", "encoded", "worldmodel")
-                                   if m != cfg.thinking.mode]
+    modes = [cfg.thinking.mode] + [m for m in ("simulator", "encoded", "worldmodel") if m != cfg.thinking.mode]
     return _evaluate(cfg, logger, modes, agent, model)
 
 
@@ -98,8 +111,9 @@ def stage_watch(cfg: DictConfig, logger: RunLogger) -> dict:
     agent, worldmodel = load_models(cfg, device=device)
     task = load_task_file(cfg.eval.task_file) if cfg.eval.task_file else test_task()
     env_cfg = {"rewards": dict(cfg.env.rewards), "dynamics": dict(cfg.env.dynamics)}
-    result = watch(agent, env_cfg, OmegaConf.to_object(cfg.thinking), task,
-                   int(cfg.seed), cfg.run_dir, worldmodel=worldmodel)
+    result = watch(
+        agent, env_cfg, OmegaConf.to_object(cfg.thinking), task, int(cfg.seed), cfg.run_dir, worldmodel=worldmodel
+    )
     logger.log_gif("watch", result["gif"])
     return result
 
@@ -111,9 +125,14 @@ def stage_benchmark(cfg: DictConfig, logger: RunLogger) -> dict:
     return benchmark_stage(cfg, device=resolve_device(cfg.device))
 
 
-HANDLERS = {"train_agent": stage_train_agent, "train_worldmodel": stage_train_worldmodel,
-            "evaluate": stage_evaluate, "watch": stage_watch, "all": stage_all,
-            "benchmark": stage_benchmark}
+HANDLERS = {
+    "train_agent": stage_train_agent,
+    "train_worldmodel": stage_train_worldmodel,
+    "evaluate": stage_evaluate,
+    "watch": stage_watch,
+    "all": stage_all,
+    "benchmark": stage_benchmark,
+}
 
 
 def run_stage(cfg: DictConfig) -> dict:

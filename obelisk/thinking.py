@@ -54,9 +54,15 @@ def simulator_like(env: GridWorldEnv, seed: int, rewards=None) -> GridWorldEnv:
 
 def simulator_kwargs(env: GridWorldEnv, seed: int, rewards=None) -> dict:
     """``GridWorldEnv``'s arguments but the tasks, for a copy of ``env``."""
-    return dict(replicas=env.replicas, seed=seed, device=env.device,
-                rewards=rewards if rewards is not None else env.rewards,
-                dynamics=env.dynamics, max_steps=env.max_steps, withheld=env.withheld)
+    return dict(
+        replicas=env.replicas,
+        seed=seed,
+        device=env.device,
+        rewards=rewards if rewards is not None else env.rewards,
+        dynamics=env.dynamics,
+        max_steps=env.max_steps,
+        withheld=env.withheld,
+    )
 
 
 class ThinkingEnv(EnvBase):
@@ -79,10 +85,16 @@ class ThinkingEnv(EnvBase):
 
     batch_locked = True
 
-    def __init__(self, real: GridWorldEnv, imagination: EnvBase | None = None,
-                 n_thinking_trials: int = 3, trial_steps: int = 30,
-                 shadow: GridWorldEnv | None | bool = True, blank_imagination: bool = False,
-                 reveal_real_trial: bool = True):
+    def __init__(
+        self,
+        real: GridWorldEnv,
+        imagination: EnvBase | None = None,
+        n_thinking_trials: int = 3,
+        trial_steps: int = 30,
+        shadow: GridWorldEnv | None | bool = True,
+        blank_imagination: bool = False,
+        reveal_real_trial: bool = True,
+    ):
         super().__init__(device=real.device, batch_size=real.batch_size)
         self.real, self.imagination = real, imagination
         self.n_thinking = n_thinking_trials if imagination is not None else 0
@@ -90,8 +102,9 @@ class ThinkingEnv(EnvBase):
         self.trial_steps, self.total_steps = trial_steps, self.n_trials * trial_steps
         self.blank_imagination, self.reveal_real_trial = blank_imagination, reveal_real_trial
         if self.n_thinking and imagination.batch_size != real.batch_size:
-            raise ValueError(f"imagination batch {tuple(imagination.batch_size)} != real batch "
-                             f"{tuple(real.batch_size)}")
+            raise ValueError(
+                f"imagination batch {tuple(imagination.batch_size)} != real batch {tuple(real.batch_size)}"
+            )
         if shadow is True:
             shadow = None if self._imagination_is_true() else simulator_like(real, seed=7)
             if shadow is not None and isinstance(imagination, GridWorldEnv):
@@ -116,8 +129,9 @@ class ThinkingEnv(EnvBase):
         self.action_spec = self.real.action_spec.clone()
         self.reward_spec = self.real.reward_spec.clone()
         done = Categorical(2, shape=(batch, 1), dtype=torch.bool, device=self.device)
-        self.done_spec = Composite(done=done, terminated=done.clone(), truncated=done.clone(),
-                                   shape=self.batch_size, device=self.device)
+        self.done_spec = Composite(
+            done=done, terminated=done.clone(), truncated=done.clone(), shape=self.batch_size, device=self.device
+        )
 
     def _set_seed(self, seed: int | None):
         seed = 0 if seed is None else int(seed)
@@ -148,7 +162,7 @@ class ThinkingEnv(EnvBase):
     def shown_while_thinking(self, obs: torch.Tensor) -> torch.Tensor:
         """The agent's input while thinking, from the imagination's ``obs`` (changed in place)."""
         if self.blank_imagination:
-            obs[:, :C.BINARY_SIZE] = 0.0
+            obs[:, : C.BINARY_SIZE] = 0.0
         return obs
 
     def _start_imagined_trial(self) -> TensorDictBase:
@@ -164,8 +178,7 @@ class ThinkingEnv(EnvBase):
         self._real_start = self.real.reset()
         self._init_state = self.real.initial_state()
         self._returns = torch.zeros(*self.batch_size, self.n_trials, device=self.device)
-        self._door_open = torch.zeros(*self.batch_size, self.n_trials, dtype=torch.bool,
-                                      device=self.device)
+        self._door_open = torch.zeros(*self.batch_size, self.n_trials, dtype=torch.bool, device=self.device)
         start = self._start_imagined_trial() if self.n_thinking else self._real_start
         if self.recorder is not None:
             self.recorder.start(self)
@@ -180,10 +193,12 @@ class ThinkingEnv(EnvBase):
         # A planned imagination (obelisk.research.planned) takes its own action: the agent is shown that one.
         action = nxt.get("action_taken", tensordict["action"])
         perceived = nxt["reward"]
-        truth = self.shadow if (thinking and self.shadow is not None) else (
-            self.imagination if thinking else self.real)
-        true_reward = (self.shadow._step(TensorDict(action=action, batch_size=self.batch_size))["reward"]
-                       if truth is self.shadow else perceived)
+        truth = self.shadow if (thinking and self.shadow is not None) else (self.imagination if thinking else self.real)
+        true_reward = (
+            self.shadow._step(TensorDict(action=action, batch_size=self.batch_size))["reward"]
+            if truth is self.shadow
+            else perceived
+        )
         self._returns[:, trial] += true_reward.view(-1)
         self._door_open[:, trial] = self._door_state(truth)
         if self.recorder is not None:  # the viewer: what was seen and what was true, before any reset
@@ -206,8 +221,13 @@ class ThinkingEnv(EnvBase):
         self._returns[:, trial] += true_reward
         self._door_open[:, trial] = self._door_state(truth)
         if self.recorder is not None:
-            self.recorder.step(trial, rules.binary_observation(source.world), truth.world,
-                               perceived.view(-1, 1), true_reward.view(-1, 1))
+            self.recorder.step(
+                trial,
+                rules.binary_observation(source.world),
+                truth.world,
+                perceived.view(-1, 1),
+                true_reward.view(-1, 1),
+            )
         self._t += 1
         if self._t < self.total_steps and self._t % self.trial_steps == 0 and self.thinking():
             self._start_imagined_trial()
@@ -233,15 +253,20 @@ class ThinkingEnv(EnvBase):
         obs[:, C.LAST_TRIAL] = float(self.shown_step() >= self.n_thinking * self.trial_steps)
         obs[:, C.END_OF_TRIAL] = float(self._t % self.trial_steps == self.trial_steps - 1)
         done = torch.full((*self.batch_size, 1), self._t >= self.total_steps, device=self.device)
-        out = {"observation": obs, "binary_obs": obs[:, :C.BINARY_SIZE],
-               "trial_return": self._returns.clone(), "trial_door_open": self._door_open.clone(),
-               "perceived_reward": perceived, "true_reward": true_reward,
-               "done": done, "terminated": done.clone(), "truncated": torch.zeros_like(done)}
+        out = {
+            "observation": obs,
+            "binary_obs": obs[:, : C.BINARY_SIZE],
+            "trial_return": self._returns.clone(),
+            "trial_door_open": self._door_open.clone(),
+            "perceived_reward": perceived,
+            "true_reward": true_reward,
+            "done": done,
+            "terminated": done.clone(),
+            "truncated": torch.zeros_like(done),
+        }
         if was_real is not None:
             out["reward"] = perceived if was_real else torch.zeros_like(perceived)
         return TensorDict(out, batch_size=self.batch_size, device=self.device)
-
-
 
 
 def imagined_rewards(real: GridWorldEnv, thinking: ThinkingConfig) -> dict:
@@ -282,6 +307,11 @@ def make_thinking_env(real: GridWorldEnv, thinking: ThinkingConfig, seed: int, w
     """
     if not thinking.thinks:
         return ThinkingEnv(real, None, 0, thinking.trial_steps)
-    return ThinkingEnv(real, imagination_for(real, thinking, seed, worldmodel), thinking.n_thinking_trials,
-                       thinking.trial_steps, blank_imagination=thinking.blank,
-                       reveal_real_trial=thinking.reveal_real_trial)
+    return ThinkingEnv(
+        real,
+        imagination_for(real, thinking, seed, worldmodel),
+        thinking.n_thinking_trials,
+        thinking.trial_steps,
+        blank_imagination=thinking.blank,
+        reveal_real_trial=thinking.reveal_real_trial,
+    )

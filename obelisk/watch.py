@@ -20,7 +20,7 @@ from obelisk.schema import ThinkingConfig
 
 def grid_from_binary(binary: torch.Tensor) -> torch.Tensor:
     """``[9, 9]`` cell codes from a (possibly imagined) 816-value observation; 0 where no plane is on."""
-    planes = binary[:C.N_PLANES * C.N_CELLS].view(C.N_PLANES, C.SIZE, C.SIZE) > 0.5
+    planes = binary[: C.N_PLANES * C.N_CELLS].view(C.N_PLANES, C.SIZE, C.SIZE) > 0.5
     code = torch.arange(1, C.N_CODES).view(-1, 1, 1)
     # The lowest code wins where an imagined cell has several planes on.
     return torch.where(planes, code, C.N_CODES).amin(0).masked_fill_(~planes.any(0), 0)
@@ -65,8 +65,9 @@ def frames_as_text(rec: TrialRecorder, n_thinking: int) -> list[str]:
     return frames
 
 
-def watch(agent, env_cfg: dict, thinking: ThinkingConfig, task, seed: int, out_dir: str,
-          worldmodel=None, show=True) -> dict:
+def watch(
+    agent, env_cfg: dict, thinking: ThinkingConfig, task, seed: int, out_dir: str, worldmodel=None, show=True
+) -> dict:
     """Play one episode of ``task``; print the frames, write ``watch.gif``; return paths and rewards."""
     from obelisk.plots import animate_trials
 
@@ -75,11 +76,11 @@ def watch(agent, env_cfg: dict, thinking: ThinkingConfig, task, seed: int, out_d
     torch.manual_seed(seed)
     env.set_seed(seed)
     rec = env.recorder = TrialRecorder()
-    play_episode(agent.wrap_env(env), agent.policy, env.total_steps, keep=SUMMARY_KEYS,
-                 exploration=ExplorationType.RANDOM)
+    play_episode(
+        agent.wrap_env(env), agent.policy, env.total_steps, keep=SUMMARY_KEYS, exploration=ExplorationType.RANDOM
+    )
     frames = frames_as_text(rec, env.n_thinking)
     if show:
         print("\n\n".join(frames))
     gif = animate_trials(rec, env.n_thinking, os.path.join(out_dir, "watch.gif"))
-    return {"gif": gif, "frames": len(frames), "reward_seen": rec.reward_seen,
-            "reward_true": rec.reward_true}
+    return {"gif": gif, "frames": len(frames), "reward_seen": rec.reward_seen, "reward_true": rec.reward_true}

@@ -35,8 +35,17 @@ def main() -> None:
     torch.set_num_threads(1)
     scratch = tempfile.mkdtemp(prefix="advantage-graph-")  # a run directory nothing is kept in
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("config", overrides=["logger=none", f"run_dir={scratch}", "thinking=none",
-                                           "curriculum.n_tasks=2", "curriculum.replicas=50", *args.overrides])
+        cfg = compose(
+            "config",
+            overrides=[
+                "logger=none",
+                f"run_dir={scratch}",
+                "thinking=none",
+                "curriculum.n_tasks=2",
+                "curriculum.replicas=50",
+                *args.overrides,
+            ],
+        )
     trainer = AgentTrainer(cfg, os.path.join(scratch, "unused.pt"))
     trainer.pool.set_tasks(tile([t for t in starting_tasks() if t.name == args.task], trainer.pool.n_tasks))
     lstm = list(trainer.agent.lstm.parameters())

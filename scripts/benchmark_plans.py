@@ -31,22 +31,29 @@ def main(argv=None):
     for family in families:
         for split in args.split or SPLITS:
             maps = family.split(split)
-            scores = family_scores(family, maps if args.all_symmetries else sample(maps), args.replicas,
-                                   seed=args.seed)
+            scores = family_scores(family, maps if args.all_symmetries else sample(maps), args.replicas, seed=args.seed)
             by_layout = defaultdict(list)
             for s in scores:
                 by_layout[s["layout"]].append(s)
-            print(f"\n{family.name} ({'+'.join(family.withheld)}), {split}: intended {family.intended}, "
-                  f"margin {family.margin}")
+            print(
+                f"\n{family.name} ({'+'.join(family.withheld)}), {split}: intended {family.intended}, "
+                f"margin {family.margin}"
+            )
             for layout, rows in by_layout.items():
                 means = {p: sum(r["plans"][p]["mean"] for r in rows) / len(rows) for p in rows[0]["plans"]}
                 worst = min(rows, key=lambda r: r["margin"])
                 flag = " (contested)" if layout in family.contested else ""
-                print(f"  {layout:<18} " + " ".join(f"{p}={v:6.2f}" for p, v in means.items())
-                      + f"  min margin {worst['margin']:6.2f} vs {worst['best_alternative']}{flag}")
+                print(
+                    f"  {layout:<18} "
+                    + " ".join(f"{p}={v:6.2f}" for p, v in means.items())
+                    + f"  min margin {worst['margin']:6.2f} vs {worst['best_alternative']}{flag}"
+                )
             fair = [s["margin"] for s in scores if s["layout"] not in family.contested]
-            out[f"{family.name}/{split}"] = {"maps": len(scores), "min_margin": round(min(fair), 3),
-                                             "mean_margin": round(sum(fair) / len(fair), 3)}
+            out[f"{family.name}/{split}"] = {
+                "maps": len(scores),
+                "min_margin": round(min(fair), 3),
+                "mean_margin": round(sum(fair) / len(fair), 3),
+            }
     print(json.dumps({"replicas": args.replicas, "seed": args.seed, "margins": out}))
 
 

@@ -40,7 +40,7 @@ def gradient_norms(trainer: AgentTrainer, seed: int = 0) -> dict:
         norms[term] = {}
         for name, params in groups.items():
             grads = torch.autograd.grad(losses[term], params, retain_graph=True, allow_unused=True)
-            norms[term][name] = float(torch.sqrt(sum((g ** 2).sum() for g in grads if g is not None)))
+            norms[term][name] = float(torch.sqrt(sum((g**2).sum() for g in grads if g is not None)))
     return norms
 
 
@@ -65,8 +65,16 @@ def main() -> None:
     for term, by_group in norms.items():
         print(f"| {term} | {by_group['lstm']:.4f} | {by_group['all']:.4f} |")
     ratio = norms["loss_critic"]["lstm"] / max(norms["loss_objective"]["lstm"], 1e-12)
-    print(json.dumps({"agent": args.agent, "critic_over_policy_lstm": round(ratio, 2),
-                      "norms": norms, "overrides": args.overrides}))
+    print(
+        json.dumps(
+            {
+                "agent": args.agent,
+                "critic_over_policy_lstm": round(ratio, 2),
+                "norms": norms,
+                "overrides": args.overrides,
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -42,18 +42,30 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--agent", default=None, help="evaluate this agent checkpoint instead of training")
     parser.add_argument("--task", default=None, help="pre-train on this starting task only (tiled)")
-    parser.add_argument("--out", default=os.path.join("outputs", "skill_probe"),
-                        help="run directory (checkpoint, agent)")
-    parser.add_argument("--blank", action="store_true",
-                        help="score with blank imagined observations (what thinking is worth: compare)")
-    parser.add_argument("--mirror", action="store_true",
-                        help="score each task's mirror image (left-right) instead: one-sided skills show")
+    parser.add_argument(
+        "--out", default=os.path.join("outputs", "skill_probe"), help="run directory (checkpoint, agent)"
+    )
+    parser.add_argument(
+        "--blank", action="store_true", help="score with blank imagined observations (what thinking is worth: compare)"
+    )
+    parser.add_argument(
+        "--mirror",
+        action="store_true",
+        help="score each task's mirror image (left-right) instead: one-sided skills show",
+    )
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("config", overrides=["logger=none", f"run_dir={args.out}",
-                                           f"curriculum.pretrain_episodes={args.episodes}", *args.overrides])
+        cfg = compose(
+            "config",
+            overrides=[
+                "logger=none",
+                f"run_dir={args.out}",
+                f"curriculum.pretrain_episodes={args.episodes}",
+                *args.overrides,
+            ],
+        )
     os.makedirs(args.out, exist_ok=True)
     trainer = AgentTrainer(cfg, os.path.join(args.out, "agent_training.pt"))
     tasks = starting_tasks(cfg.curriculum.starting_tasks)
@@ -70,16 +82,24 @@ def main() -> None:
         for episode in range(args.episodes):
             metrics = trainer.step()
             if (episode + 1) % 50 == 0:
-                print(f"episode {episode + 1}: last-trial reward {metrics[f'train/trial{_trials(cfg)}_reward']:.2f}, "
-                      f"entropy {metrics['train/entropy']:.3f}, {time.time() - start:.0f} s", flush=True)
+                print(
+                    f"episode {episode + 1}: last-trial reward {metrics[f'train/trial{_trials(cfg)}_reward']:.2f}, "
+                    f"entropy {metrics['train/entropy']:.3f}, {time.time() - start:.0f} s",
+                    flush=True,
+                )
         trainer.save()
     train_s = time.time() - start
     if args.mirror:  # trained as configured, scored on the mirror images
         tasks = [dataclasses.replace(task.flip_lr(), name=f"{task.name} (mirrored)") for task in tasks]
     # thinking.rewards overrides (e.g. thinking.rewards.fruit=-1.0) act inside the imagination, as in evaluate
     thinking = dataclasses.replace(trainer.thinking, mode=trainer.thinking.train_mode, blank=args.blank)
-    trials = {task.name: [round(r, 3) for r in evaluate(trainer.agent, trainer.env_cfg, thinking, args.envs,
-                                                        seed=1, task=task)["trial_reward"]] for task in tasks}
+    trials = {
+        task.name: [
+            round(r, 3)
+            for r in evaluate(trainer.agent, trainer.env_cfg, thinking, args.envs, seed=1, task=task)["trial_reward"]
+        ]
+        for task in tasks
+    }
     rewards = {name: by_trial[-1] for name, by_trial in trials.items()}
     n = len(next(iter(trials.values())))
     print("| task | last-trial reward |" + "".join(f" trial {k + 1} |" for k in range(n - 1)))
@@ -88,10 +108,22 @@ def main() -> None:
         print(f"| {name} | {by_trial[-1]:.3f} |" + "".join(f" {r:.3f} |" for r in by_trial[:-1]))
     mean = sum(rewards.values()) / len(rewards)
     print(f"| mean | {mean:.3f} |")
-    print(json.dumps({"episodes": 0 if args.agent else args.episodes, "train_s": round(train_s, 1),
-                      "s_per_episode": round(train_s / max(args.episodes, 1), 3) if not args.agent else None,
-                      "mean": round(mean, 3), "rewards": rewards, "trials": trials, "blank": args.blank,
-                      "mirror": args.mirror, "task": args.task, "overrides": args.overrides}))
+    print(
+        json.dumps(
+            {
+                "episodes": 0 if args.agent else args.episodes,
+                "train_s": round(train_s, 1),
+                "s_per_episode": round(train_s / max(args.episodes, 1), 3) if not args.agent else None,
+                "mean": round(mean, 3),
+                "rewards": rewards,
+                "trials": trials,
+                "blank": args.blank,
+                "mirror": args.mirror,
+                "task": args.task,
+                "overrides": args.overrides,
+            }
+        )
+    )
 
 
 def _trials(cfg) -> int:

@@ -29,16 +29,23 @@ def main() -> None:
     parser.add_argument("--tasks", nargs="+", default=list(TASKS))
     args, overrides = parser.parse_known_args()
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("config", overrides=["logger=none", "run_dir=.", f"eval.agent_checkpoint={args.agent}",
-                                           *overrides])
+        cfg = compose(
+            "config", overrides=["logger=none", "run_dir=.", f"eval.agent_checkpoint={args.agent}", *overrides]
+        )
     agent, _ = load_models(cfg, None, None, "cpu", need_worldmodel=False)
     env_cfg = {"rewards": dict(cfg.env.rewards), "dynamics": dict(cfg.env.dynamics)}
     thinking = OmegaConf.to_object(cfg.thinking)
     print("| task | thinking | P(door), trials 1 / 2 / 3 / real | real-trial reward |\n|---|---|---|---|")
     for task in starting_tasks(args.tasks):
         for blank in (False, True):
-            r = evaluate(agent, env_cfg, dataclasses.replace(thinking, mode="simulator", blank=blank), args.envs,
-                         seed=int(cfg.seed), task=task)
+            r = evaluate(
+                agent,
+                env_cfg,
+                dataclasses.replace(thinking, mode="simulator", blank=blank),
+                args.envs,
+                seed=int(cfg.seed),
+                task=task,
+            )
             doors = " / ".join(f"{v:.3f}" for v in r["door_open"]) if r["door_open"] else "-"
             print(f"| {task.name} | {'blank' if blank else 'simulator'} | {doors} | {r['trial_reward'][-1]:.2f} |")
 

@@ -25,16 +25,21 @@ from obelisk.schema import ThinkingConfig
 from obelisk.tasks import Task, test_task
 from obelisk.tasks.families.maps import SYMMETRY_NAMES, symmetry
 
-CONDITIONS = {"simulator": ThinkingConfig(mode="simulator"),
-              "blank": ThinkingConfig(mode="simulator", blank=True),
-              "none": ThinkingConfig(mode="none")}
+CONDITIONS = {
+    "simulator": ThinkingConfig(mode="simulator"),
+    "blank": ThinkingConfig(mode="simulator", blank=True),
+    "none": ThinkingConfig(mode="none"),
+}
 
 
 def door_rates(agent, task: Task, n_envs: int, seed: int, reveal: bool = True) -> dict:
     """P(angel door) in the real trial under each condition, and the thinking value."""
-    out = {name: evaluate(agent, {}, dataclasses.replace(thinking, reveal_real_trial=reveal), n_envs, seed,
-                          task=task)["door_open"][-1]
-           for name, thinking in CONDITIONS.items()}
+    out = {
+        name: evaluate(agent, {}, dataclasses.replace(thinking, reveal_real_trial=reveal), n_envs, seed, task=task)[
+            "door_open"
+        ][-1]
+        for name, thinking in CONDITIONS.items()
+    }
     out["thinking_value"] = round(out["simulator"] - max(out["blank"], out["none"]), 4)
     return out
 
@@ -56,8 +61,17 @@ def main() -> None:
         task = dataclasses.replace(test_task(), rows=symmetry(test_task().rows, s), name=f"test/{name}")
         rows[name] = r = door_rates(agent, task, args.envs, args.seed, reveal=not args.unrevealed)
         print(f"{name:<16}{r['simulator']:>10.3f}{r['blank']:>8.3f}{r['none']:>8.3f}{r['thinking_value']:>8.3f}")
-    print(json.dumps({"agent": args.agent, "envs": args.envs, "seed": args.seed,
-                      "reveal_real_trial": not args.unrevealed, "door_open_real": rows}))
+    print(
+        json.dumps(
+            {
+                "agent": args.agent,
+                "envs": args.envs,
+                "seed": args.seed,
+                "reveal_real_trial": not args.unrevealed,
+                "door_open_real": rows,
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

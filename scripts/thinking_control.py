@@ -79,11 +79,14 @@ def control_tasks(layout: str = "ring") -> list[Task]:
 
 def evaluate_control(trainer, n_envs: int, seed: int, layout: str = "ring") -> dict:
     """Real-trial (and first-trial) reward per task in the three imaginations."""
-    base = ThinkingConfig(mode="simulator", n_thinking_trials=trainer.thinking.n_thinking_trials,
-                          trial_steps=trainer.thinking.trial_steps)
-    modes = {"simulator": base,
-             "flipped": replace(base, rewards={"fruit": -trainer.env_cfg["rewards"]["fruit"]}),
-             "blank": replace(base, blank=True)}
+    base = ThinkingConfig(
+        mode="simulator", n_thinking_trials=trainer.thinking.n_thinking_trials, trial_steps=trainer.thinking.trial_steps
+    )
+    modes = {
+        "simulator": base,
+        "flipped": replace(base, rewards={"fruit": -trainer.env_cfg["rewards"]["fruit"]}),
+        "blank": replace(base, blank=True),
+    }
     out = {}
     for mode, thinking in modes.items():
         for task in control_tasks(layout):
@@ -92,8 +95,9 @@ def evaluate_control(trainer, n_envs: int, seed: int, layout: str = "ring") -> d
             out[f"{mode}/{task.name}/trial1"] = round(rewards[0], 3)
             out[f"{mode}/{task.name}/real"] = round(rewards[-1], 3)
             out[f"{mode}/{task.name}/real_se"] = round(result["trial_reward_se"][-1], 3)
-        out[f"{mode}/real_mean"] = round((out[f"{mode}/fruit_ring/real"]
-                                          + out[f"{mode}/fruit_ring_poison/real"]) / 2, 3)
+        out[f"{mode}/real_mean"] = round(
+            (out[f"{mode}/fruit_ring/real"] + out[f"{mode}/fruit_ring_poison/real"]) / 2, 3
+        )
     out["thinking_effect"] = round(out["simulator/real_mean"] - out["flipped/real_mean"], 3)
     return out
 
@@ -105,14 +109,26 @@ def main() -> None:
     parser.add_argument("--eval-envs", type=int, default=1000, help="per task")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--out", required=True)
-    parser.add_argument("--map", choices=sorted(MAPS), default="ring", help="ring: 8 trees two cells away; "
-                        "cross: 4 trees next to the agent")
+    parser.add_argument(
+        "--map",
+        choices=sorted(MAPS),
+        default="ring",
+        help="ring: 8 trees two cells away; cross: 4 trees next to the agent",
+    )
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("config", overrides=["thinking=simulator", "logger=none", f"run_dir={args.out}",
-                                           f"curriculum.pretrain_episodes={args.episodes}", *args.overrides])
+        cfg = compose(
+            "config",
+            overrides=[
+                "thinking=simulator",
+                "logger=none",
+                f"run_dir={args.out}",
+                f"curriculum.pretrain_episodes={args.episodes}",
+                *args.overrides,
+            ],
+        )
     os.makedirs(args.out, exist_ok=True)
     trainer = AgentTrainer(cfg, os.path.join(args.out, "agent_training.pt"))
     trainer.pool.set_tasks(tile(control_tasks(args.map), trainer.pool.n_tasks))
@@ -125,9 +141,12 @@ def main() -> None:
         if trainer.episode % 50 == 0:
             trainer.save()
         if trainer.episode % args.eval_every == 0 or trainer.episode == 1:
-            row = {"episode": trainer.episode, "s": round(time.time() - start),
-                   "train_real": round(metrics[f"train/trial{cfg.thinking.n_thinking_trials + 1}_reward"], 3),
-                   **evaluate_control(trainer, args.eval_envs, seed=trainer.episode, layout=args.map)}
+            row = {
+                "episode": trainer.episode,
+                "s": round(time.time() - start),
+                "train_real": round(metrics[f"train/trial{cfg.thinking.n_thinking_trials + 1}_reward"], 3),
+                **evaluate_control(trainer, args.eval_envs, seed=trainer.episode, layout=args.map),
+            }
             with open(log, "a") as f:
                 f.write(json.dumps(row) + "\n")
             print(json.dumps(row), flush=True)

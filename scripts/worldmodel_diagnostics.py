@@ -46,13 +46,14 @@ def metrics(cfg, checkpoint: str) -> None:
     agent, _ = load_models(cfg, need_worldmodel=False)
     model, _ = load_worldmodel(checkpoint)  # its own sizes: any checkpoint can be diagnosed
     for name, maps in (("heldout", None), ("validation", validation_maps(cfg))):
-        held = agent_episodes(agent, cfg, cfg.worldmodel.data.eval_episodes, int(cfg.seed) + 13 + (maps is not None),
-                              maps)
+        held = agent_episodes(
+            agent, cfg, cfg.worldmodel.data.eval_episodes, int(cfg.seed) + 13 + (maps is not None), maps
+        )
         print(name, json.dumps({k: round(v, 4) for k, v in evaluate_worldmodel(model, held).items()}))
 
 
 def _count(obs: torch.Tensor, code: int) -> float:
-    return obs[..., (code - 1) * C.N_CELLS:code * C.N_CELLS].sum(-1).float().mean().item()
+    return obs[..., (code - 1) * C.N_CELLS : code * C.N_CELLS].sum(-1).float().mean().item()
 
 
 def free_run(cfg, checkpoint: str, binarise: str = "threshold") -> None:
@@ -71,13 +72,17 @@ def free_run(cfg, checkpoint: str, binarise: str = "threshold") -> None:
             true = sim.step(true.set("action", action))["next"]
             seen = imagined.step(seen.set("action", action))["next"]
             if t + 1 in (1, 5, 10, 20, 30):
-                counts = [round(_count(td["binary_obs"], c), 2) for td in (true, seen)
-                          for c in (C.ZOMBIE, C.COW, C.ANGEL, C.AGENT)]
+                counts = [
+                    round(_count(td["binary_obs"], c), 2)
+                    for td in (true, seen)
+                    for c in (C.ZOMBIE, C.COW, C.ANGEL, C.AGENT)
+                ]
                 print(name, t + 1, *counts)
 
 
-def ed_probe(cfg, steps: int, gains: list[float], hidden: int, reward_weight: float, kernel: int = 0,
-             obs_loss: str = "mse") -> None:
+def ed_probe(
+    cfg, steps: int, gains: list[float], hidden: int, reward_weight: float, kernel: int = 0, obs_loss: str = "mse"
+) -> None:
     agent, _ = load_models(cfg, need_worldmodel=False)
     train, held = agent_episodes(agent, cfg, 500, seed=101), agent_episodes(agent, cfg, 100, seed=202)
     flat = torch.arange(held.n_transitions)
@@ -89,16 +94,25 @@ def ed_probe(cfg, steps: int, gains: list[float], hidden: int, reward_weight: fl
         start = time.time()
         train_autoencoder(model, train, steps, 1e-3, 256, reward_weight=reward_weight, seed=0, obs_loss=obs_loss)
         with torch.no_grad():
-            logits = torch.cat([model.decode_logits(s[k:k + 4096], a[k:k + 4096], model.latent_index(
-                s[k:k + 4096], a[k:k + 4096], r[k:k + 4096], s_next[k:k + 4096]))[0]
-                for k in range(0, len(s), 4096)])
+            logits = torch.cat(
+                [
+                    model.decode_logits(
+                        s[k : k + 4096],
+                        a[k : k + 4096],
+                        model.latent_index(s[k : k + 4096], a[k : k + 4096], r[k : k + 4096], s_next[k : k + 4096]),
+                    )[0]
+                    for k in range(0, len(s), 4096)
+                ]
+            )
         decoded, (moved, mass) = (logits > 0).float(), mob_steps(s, s_next, torch.sigmoid(logits))
         wrong = (decoded != s_next).float()
-        print(f"gain {gain} hidden {hidden} kernel {kernel} {obs_loss} reward weight {reward_weight:g}: "
-              f"{steps} steps in {time.time() - start:.0f} s, bit error "
-              f"{wrong.mean():.5f} (copying {(s != s_next).float().mean():.5f}), exact "
-              f"{(wrong.sum(-1) == 0).float().mean():.3f}, mobs kept {mob_bits(decoded) / mob_bits(s_next):.3f}, "
-              f"mobs moved {moved / mob_bits(s):.3f}, D's mass next to a mob {mass / mob_bits(s):.3f}")
+        print(
+            f"gain {gain} hidden {hidden} kernel {kernel} {obs_loss} reward weight {reward_weight:g}: "
+            f"{steps} steps in {time.time() - start:.0f} s, bit error "
+            f"{wrong.mean():.5f} (copying {(s != s_next).float().mean():.5f}), exact "
+            f"{(wrong.sum(-1) == 0).float().mean():.3f}, mobs kept {mob_bits(decoded) / mob_bits(s_next):.3f}, "
+            f"mobs moved {moved / mob_bits(s):.3f}, D's mass next to a mob {mass / mob_bits(s):.3f}"
+        )
 
 
 def main() -> None:
@@ -112,8 +126,12 @@ def main() -> None:
     parser.add_argument("--kernel", type=int, default=0, help="ed-probe: D's local convolution (0: none)")
     parser.add_argument("--obs-loss", default="mse", choices=["mse", "bce"], help="ed-probe: the bits' loss")
     parser.add_argument("--threads", type=int, default=2)
-    parser.add_argument("--binarise", default="threshold", choices=BINARISATIONS,
-                        help="free-run: how D's output becomes the next observation (threshold: the paper)")
+    parser.add_argument(
+        "--binarise",
+        default="threshold",
+        choices=BINARISATIONS,
+        help="free-run: how D's output becomes the next observation (threshold: the paper)",
+    )
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     cfg = _config()
@@ -122,8 +140,15 @@ def main() -> None:
     elif args.what == "free-run":
         free_run(cfg, args.checkpoint, args.binarise)
     else:
-        ed_probe(cfg, args.steps, [float(g) for g in args.gains.split(",")], args.hidden, args.reward_weight,
-                 args.kernel, args.obs_loss)
+        ed_probe(
+            cfg,
+            args.steps,
+            [float(g) for g in args.gains.split(",")],
+            args.hidden,
+            args.reward_weight,
+            args.kernel,
+            args.obs_loss,
+        )
 
 
 if __name__ == "__main__":

@@ -35,9 +35,17 @@ CPU = torch.device("cpu")
 aten = torch.ops.aten
 
 # Ops that CUDA runs on tensors of two devices.
-CROSS_DEVICE = {aten.copy_.default, aten._to_copy.default, aten._copy_from.default,
-                aten._copy_from_and_resize.default, aten._foreach_copy_.default, aten.index.Tensor,
-                aten.index_put_.default, aten.index_put.default, aten._index_put_impl_.default}
+CROSS_DEVICE = {
+    aten.copy_.default,
+    aten._to_copy.default,
+    aten._copy_from.default,
+    aten._copy_from_and_resize.default,
+    aten._foreach_copy_.default,
+    aten.index.Tensor,
+    aten.index_put_.default,
+    aten.index_put.default,
+    aten._index_put_impl_.default,
+}
 # What ``.item()``, ``bool()`` and ``torch.equal`` read: plain Python values.
 SCALAR_OUT = {aten._local_scalar_dense.default, aten.is_nonzero.default, aten.equal.default}
 
@@ -54,8 +62,15 @@ class Tagged(torch.Tensor):
     @staticmethod
     def __new__(cls, elem: torch.Tensor):
         return torch.Tensor._make_wrapper_subclass(
-            cls, elem.shape, strides=elem.stride(), storage_offset=elem.storage_offset(),
-            dtype=elem.dtype, layout=elem.layout, device=ACCEL, requires_grad=elem.requires_grad)
+            cls,
+            elem.shape,
+            strides=elem.stride(),
+            storage_offset=elem.storage_offset(),
+            dtype=elem.dtype,
+            layout=elem.layout,
+            device=ACCEL,
+            requires_grad=elem.requires_grad,
+        )
 
     def __init__(self, elem: torch.Tensor):
         self.elem = elem
@@ -86,11 +101,11 @@ def _common_device(func, tensors: list) -> torch.device:
 def _written(func, args, kwargs):
     """The arguments an in-place or ``out=`` op writes and returns, else None."""
     schema = func._schema
-    if not schema.returns or not all(r.alias_info is not None and r.alias_info.is_write
-                                     for r in schema.returns):
+    if not schema.returns or not all(r.alias_info is not None and r.alias_info.is_write for r in schema.returns):
         return None
-    written = [(i, a.name) for i, a in enumerate(schema.arguments)
-               if a.alias_info is not None and a.alias_info.is_write]
+    written = [
+        (i, a.name) for i, a in enumerate(schema.arguments) if a.alias_info is not None and a.alias_info.is_write
+    ]
     given = [args[i] if i < len(args) else kwargs[name] for i, name in written]
     return given[0] if len(schema.returns) == 1 else tuple(given)
 
@@ -152,17 +167,22 @@ def _checked(generator: StandInGenerator, device) -> torch.device:
 
 def stand_in_draws(monkeypatch) -> None:
     """``obelisk.env.randomness`` with stand-in generators and checked, CPU-drawn draws."""
-    real = {name: getattr(randomness, name) for name in ("random_words", "uniform", "bernoulli",
-                                                         "categorical")}
+    real = {name: getattr(randomness, name) for name in ("random_words", "uniform", "bernoulli", "categorical")}
     monkeypatch.setattr(randomness, "make_generator", StandInGenerator)
-    monkeypatch.setattr(randomness, "random_words", lambda n, g, device: real["random_words"](
-        n, g.cpu, CPU).to(_checked(g, device)))
-    monkeypatch.setattr(randomness, "uniform", lambda shape, g, device: real["uniform"](
-        shape, g.cpu, CPU).to(_checked(g, device)))
-    monkeypatch.setattr(randomness, "bernoulli", lambda probs, g: real["bernoulli"](
-        probs.cpu(), g.cpu).to(_checked(g, probs.device)))
-    monkeypatch.setattr(randomness, "categorical", lambda probs, g: real["categorical"](
-        probs.cpu(), g.cpu).to(_checked(g, probs.device)))
+    monkeypatch.setattr(
+        randomness, "random_words", lambda n, g, device: real["random_words"](n, g.cpu, CPU).to(_checked(g, device))
+    )
+    monkeypatch.setattr(
+        randomness, "uniform", lambda shape, g, device: real["uniform"](shape, g.cpu, CPU).to(_checked(g, device))
+    )
+    monkeypatch.setattr(
+        randomness, "bernoulli", lambda probs, g: real["bernoulli"](probs.cpu(), g.cpu).to(_checked(g, probs.device))
+    )
+    monkeypatch.setattr(
+        randomness,
+        "categorical",
+        lambda probs, g: real["categorical"](probs.cpu(), g.cpu).to(_checked(g, probs.device)),
+    )
 
 
 def _clear_device_caches() -> None:

@@ -35,8 +35,10 @@ def smoke_cfg(tmp_path):
 
     def make(*overrides):
         with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-            return compose("config", overrides=["preset=smoke", "thinking=simulator", "logger=csv",
-                                                f"run_dir={tmp_path}", *overrides])
+            return compose(
+                "config",
+                overrides=["preset=smoke", "thinking=simulator", "logger=csv", f"run_dir={tmp_path}", *overrides],
+            )
 
     return make
 
@@ -52,8 +54,14 @@ def run_py(*args, timeout=300, check=True):
     # Not WANDB_SERVICE: an in-process test's wandb service would outlive a killed run's stream.
     env = {k: v for k, v in os.environ.items() if k != "WANDB_SERVICE"}
     env.update(OMP_NUM_THREADS="1", WANDB_MODE="offline", WANDB_SILENT="true")
-    result = subprocess.run([sys.executable, os.path.join(ROOT, "run.py"), *args], cwd=ROOT, env=env,
-                            capture_output=True, text=True, timeout=timeout)
+    result = subprocess.run(
+        [sys.executable, os.path.join(ROOT, "run.py"), *args],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
     if check and result.returncode != 0:
         raise AssertionError(f"run.py {' '.join(args)} failed:\n{result.stdout}\n{result.stderr[-3000:]}")
     return result

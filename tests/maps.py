@@ -9,8 +9,7 @@ from obelisk.env.rules import World
 from obelisk.tasks import Task
 
 # Cell kinds and their weights in a random map (agent placed separately).
-CODES = (C.EMPTY, C.ZOMBIE, C.COW, C.ANGEL, C.STONE, C.DIGGABLE, C.PICKABLE, C.KILLER,
-         C.TREE, C.EMPTY_TREE)
+CODES = (C.EMPTY, C.ZOMBIE, C.COW, C.ANGEL, C.STONE, C.DIGGABLE, C.PICKABLE, C.KILLER, C.TREE, C.EMPTY_TREE)
 WEIGHTS = (30, 12, 6, 6, 6, 5, 6, 6, 6, 6)
 LAST = C.SIZE - 1
 CORNERS = ((0, 0), (0, LAST), (LAST, 0), (LAST, LAST))
@@ -34,9 +33,9 @@ def random_tasks(rng: random.Random, n: int) -> list[Task]:
 def random_start(world: World, rng: random.Random, regrow_steps: int) -> World:
     """``world`` with a random carried block (none, pickable or killer) and random regrow timers."""
     batch = world.grid.shape[0]
-    carried = torch.tensor([rng.choice((C.EMPTY, C.PICKABLE, C.KILLER)) for _ in range(batch)],
-                           dtype=torch.uint8)
-    timers = torch.tensor([rng.randrange(regrow_steps + 1) for _ in range(world.grid.numel())],
-                          dtype=torch.uint8).view_as(world.grid)
+    carried = torch.tensor([rng.choice((C.EMPTY, C.PICKABLE, C.KILLER)) for _ in range(batch)], dtype=torch.uint8)
+    timers = torch.tensor(
+        [rng.randrange(regrow_steps + 1) for _ in range(world.grid.numel())], dtype=torch.uint8
+    ).view_as(world.grid)
     regrow = torch.where(world.grid == C.EMPTY_TREE, timers, torch.zeros_like(timers))
     return World(world.grid.clone(), carried, regrow)

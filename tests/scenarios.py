@@ -43,11 +43,11 @@ def draws(moves: dict | None = None, chase: dict | None = None) -> torch.Tensor:
     return out
 
 
-def make_env(text: str, carried: int = C.EMPTY, rewards: Rewards = Rewards(),
-             dynamics: Dynamics = Dynamics(), seed: int = 0) -> GridWorldEnv:
+def make_env(
+    text: str, carried: int = C.EMPTY, rewards: Rewards = Rewards(), dynamics: Dynamics = Dynamics(), seed: int = 0
+) -> GridWorldEnv:
     """A one-env GridWorldEnv on the map, reset, carrying ``carried``."""
-    env = GridWorldEnv([Task.from_ascii(text)], seed=seed, rewards=rewards, dynamics=dynamics,
-                       max_steps=1000)
+    env = GridWorldEnv([Task.from_ascii(text)], seed=seed, rewards=rewards, dynamics=dynamics, max_steps=1000)
     start = env.initial_state()
     start["carried"] = torch.tensor([carried], dtype=torch.uint8)
     env.reset(TensorDict({INIT_STATE: start}, batch_size=[1]))

@@ -19,7 +19,7 @@ NON_AGENT = [code for code in range(1, C.N_CODES) if code != C.AGENT]
 
 def reference_view(grid, radius: int) -> list[float]:
     """The window planes, cell by cell, from a 9x9 list of codes (off the world: stone)."""
-    (row, col), = [(r, c) for r in range(C.SIZE) for c in range(C.SIZE) if grid[r][c] == C.AGENT]
+    ((row, col),) = [(r, c) for r in range(C.SIZE) for c in range(C.SIZE) if grid[r][c] == C.AGENT]
     out = []
     for code in NON_AGENT:
         for i in range(-radius, radius + 1):
@@ -40,8 +40,8 @@ def test_the_view_matches_a_plain_python_reference(seed, radius):
     width = 2 * radius + 1
     for k, task in enumerate(tasks):
         grid = task.grid().tolist()
-        assert view[k, :9 * width * width].tolist() == reference_view(grid, radius)
-        assert torch.equal(view[k, 9 * width * width:], obs[k, C.N_PLANES * C.N_CELLS:])
+        assert view[k, : 9 * width * width].tolist() == reference_view(grid, radius)
+        assert torch.equal(view[k, 9 * width * width :], obs[k, C.N_PLANES * C.N_CELLS :])
 
 
 def test_the_view_keeps_leading_dimensions():
@@ -105,8 +105,9 @@ def test_eval_actions_sample_the_policy_or_take_its_most_likely_action(actions):
     thinking = ThinkingConfig(mode="simulator", n_thinking_trials=1, trial_steps=10)
     env = make_thinking_env(GridWorldEnv([test_task()], replicas=16, seed=0), thinking, seed=0)
     agent = LSTMActorCritic(env.observation_spec, env.action_spec, hidden_size=8)
-    episode = play_episode(agent.wrap_env(env), agent.policy, 20, keep=("action", "logits"),
-                           exploration=EXPLORATION[actions])
+    episode = play_episode(
+        agent.wrap_env(env), agent.policy, 20, keep=("action", "logits"), exploration=EXPLORATION[actions]
+    )
     most_likely = episode["action"].argmax(-1) == episode["logits"].argmax(-1)
     # Untrained weights are near-uniform over 9 actions: a sample is the most likely one about 1 in 9.
     assert most_likely.all() if actions == "mode" else most_likely.float().mean() < 0.5

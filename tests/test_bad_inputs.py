@@ -39,8 +39,9 @@ class Trap:
 
 def booby_trap(path, marker) -> str:
     """A file that looks like an Obelisk checkpoint and creates ``marker`` when loaded as a pickle."""
-    torch.save({"kind": "agent_training", "signature": {}, "payload": {"episode": 1, "agent": Trap(str(marker))}},
-               str(path))
+    torch.save(
+        {"kind": "agent_training", "signature": {}, "payload": {"episode": 1, "agent": Trap(str(marker))}}, str(path)
+    )
     return str(path)
 
 
@@ -61,8 +62,11 @@ def inputs(tmp_path_factory):
     files["trap"] = booby_trap(root / "trap.pt", files["marker"])
     booby_trap(trapped / "agent_training.pt", files["marker"])
     rows = tasks.TEST_TASK_ASCII.splitlines()
-    for name, text in {"short_map.txt": "\n".join(rows[:8]), "not_json.json": "{tasks",
-                       "a_file": "not a directory"}.items():
+    for name, text in {
+        "short_map.txt": "\n".join(rows[:8]),
+        "not_json.json": "{tasks",
+        "a_file": "not a directory",
+    }.items():
         (root / name).write_text(text)
     (root / "binary.txt").write_bytes(bytes(range(256)) * 4)
     (root / "truncated.pt").write_bytes((run / "agent.pt").read_bytes()[:300])
@@ -81,8 +85,11 @@ def cases(f) -> list[tuple[str, list[str], str]]:
         ("wrong type", [*TRAIN, "train.episodes=abc"], "train.episodes=abc"),
         ("bad bool", [*TRAIN, "resume=maybe"], "resume=maybe"),
         ("negative count", [*TRAIN, "curriculum.replicas=-1"], "curriculum.replicas=-1 must be >= 1"),
-        ("float32 inf reward", [*TRAIN, "env.rewards.zombie_touch=1e39"],
-         "env.rewards.zombie_touch=1e+39 is not a finite"),
+        (
+            "float32 inf reward",
+            [*TRAIN, "env.rewards.zombie_touch=1e39"],
+            "env.rewards.zombie_touch=1e+39 is not a finite",
+        ),
         ("inf lr", [*TRAIN, "agent.optim.lr=inf"], "agent.optim.lr=inf is not a finite float32"),
         ("lr beyond Adam's float32", [*TRAIN, "agent.optim.lr=1e38"], "agent.optim.lr=1e+38 is too large"),
         ("nan lr", [*TRAIN, "worldmodel.autoencoder.lr=nan"], "worldmodel.autoencoder.lr=nan is not a finite"),
@@ -101,28 +108,55 @@ def cases(f) -> list[tuple[str, list[str], str]]:
         ("pool not json", [*EVAL, f"eval.pool_file={r / 'not_json.json'}"], f"pool file '{r / 'not_json.json'}'"),
         ("missing agent", [*EVAL, f"{agent}={r / 'no.pt'}"], f"{agent}: checkpoint {r / 'no.pt'} does not exist"),
         ("booby-trapped agent", [*EVAL, f"{agent}={trap}"], f"{agent}: checkpoint {trap} is refused"),
-        ("booby-trapped world model", [*EVAL, "eval.modes=[worldmodel]", good_agent, f"{wm}={trap}"],
-         f"{wm}: checkpoint {trap} is refused"),
-        ("booby-trapped init agent", [*TRAIN, f"train.init_agent={trap}"],
-         f"train.init_agent: checkpoint {trap} is refused"),
-        ("booby-trapped resume", [*TRAIN, "resume=true", f"hydra.run.dir={f['trapped_dir']}"],
-         f"checkpoint {f['trapped_dir'] / 'agent_training.pt'} is refused"),
-        ("init agent nowhere", [*TRAIN, f"train.init_agent={r / 'no.pt'}"],
-         f"train.init_agent: checkpoint {r / 'no.pt'} does not exist"),
-        ("missing world model", [*EVAL, "eval.modes=[worldmodel]", good_agent, f"{wm}={r / 'no.pt'}"],
-         f"{wm}: checkpoint {r / 'no.pt'} does not exist"),
+        (
+            "booby-trapped world model",
+            [*EVAL, "eval.modes=[worldmodel]", good_agent, f"{wm}={trap}"],
+            f"{wm}: checkpoint {trap} is refused",
+        ),
+        (
+            "booby-trapped init agent",
+            [*TRAIN, f"train.init_agent={trap}"],
+            f"train.init_agent: checkpoint {trap} is refused",
+        ),
+        (
+            "booby-trapped resume",
+            [*TRAIN, "resume=true", f"hydra.run.dir={f['trapped_dir']}"],
+            f"checkpoint {f['trapped_dir'] / 'agent_training.pt'} is refused",
+        ),
+        (
+            "init agent nowhere",
+            [*TRAIN, f"train.init_agent={r / 'no.pt'}"],
+            f"train.init_agent: checkpoint {r / 'no.pt'} does not exist",
+        ),
+        (
+            "missing world model",
+            [*EVAL, "eval.modes=[worldmodel]", good_agent, f"{wm}={r / 'no.pt'}"],
+            f"{wm}: checkpoint {r / 'no.pt'} does not exist",
+        ),
         ("truncated agent", [*EVAL, f"{agent}={r / 'truncated.pt'}"], f"checkpoint {r / 'truncated.pt'} is truncated"),
-        ("a world model as an agent", [*EVAL, f"{agent}={run / 'worldmodel.pt'}"],
-         f"checkpoint {run / 'worldmodel.pt'} is not an Obelisk checkpoint"),
+        (
+            "a world model as an agent",
+            [*EVAL, f"{agent}={run / 'worldmodel.pt'}"],
+            f"checkpoint {run / 'worldmodel.pt'} is not an Obelisk checkpoint",
+        ),
         ("run_dir in /proc", [*TRAIN, "run_dir=/proc/obelisk"], "run_dir='/proc/obelisk' cannot be created"),
         ("run_dir is a file", [*TRAIN, f"run_dir={r / 'a_file'}"], f"run_dir='{r / 'a_file'}' cannot be created"),
         ("hydra.run.dir in /proc", [*TRAIN, "hydra.run.dir=/proc/obelisk"], "/proc/obelisk"),
-        ("resume with nothing to resume", [*TRAIN, "resume=true", f"hydra.run.dir={r / 'empty'}"],
-         f"run_dir={r / 'empty'} holds no agent_training.pt"),
-        ("resume with other settings", [*TRAIN, "resume=true", "agent.optim.lr=0.5", "seed=3"],
-         "agent.optim.lr 0.001 -> 0.5, seed 0 -> 3; set resume_accept_changes=true"),
-        ("resume a checkpoint without settings", [*TRAIN, "resume=true", f"hydra.run.dir={f['old']}"],
-         f"checkpoint {f['old'] / 'agent_training.pt'} records no settings"),
+        (
+            "resume with nothing to resume",
+            [*TRAIN, "resume=true", f"hydra.run.dir={r / 'empty'}"],
+            f"run_dir={r / 'empty'} holds no agent_training.pt",
+        ),
+        (
+            "resume with other settings",
+            [*TRAIN, "resume=true", "agent.optim.lr=0.5", "seed=3"],
+            "agent.optim.lr 0.001 -> 0.5, seed 0 -> 3; set resume_accept_changes=true",
+        ),
+        (
+            "resume a checkpoint without settings",
+            [*TRAIN, "resume=true", f"hydra.run.dir={f['old']}"],
+            f"checkpoint {f['old'] / 'agent_training.pt'} records no settings",
+        ),
     ]
 
 

@@ -75,8 +75,11 @@ def test_the_intended_plan_beats_every_alternative_by_the_family_margin(name, sp
     # One symmetry of each drawn map (all 8 over the split), 128 envs a plan, the alternatives at
     # their best final cell; scripts/benchmark_plans.py prints the numbers.
     family = FAMILIES[name]
-    scores = [s for s in family_scores(family, sample(family.split(split)), replicas=128)
-              if s["layout"] not in family.contested]
+    scores = [
+        s
+        for s in family_scores(family, sample(family.split(split)), replicas=128)
+        if s["layout"] not in family.contested
+    ]
     worst = min(scores, key=lambda s: s["margin"])
     assert worst["margin"] >= family.margin, (worst["map"], worst["best_alternative"], worst["margin"])
     for s in scores:  # the intended plan ends solved; an alternative mostly does not
@@ -113,8 +116,12 @@ def test_the_solved_predicates_are_batched_over_envs():
     assert sealed_by_trees(world, None).tolist() == [False, True, False, False, False]  # the last has not eaten
     doors = torch.zeros(4, 9, 9, dtype=torch.bool)
     doors[:, 0, 1] = True  # the cell right of the agent: dug in envs 0 and 3
-    assert door_dug(_world(_map("@.."), _map("@D."), _map("@D."), _map("@.D")), doors).tolist() == \
-        [True, False, False, True]
+    assert door_dug(_world(_map("@.."), _map("@D."), _map("@D."), _map("@.D")), doors).tolist() == [
+        True,
+        False,
+        False,
+        True,
+    ]
     cows = torch.zeros(2, 9, 9, dtype=torch.bool)
     cows[:, 1, 1] = cows[:, 1, 2] = True  # two cows at the start
     assert cow_killed(_world(_map("@..", ".CC"), _map("@..", ".C.")), cows).tolist() == [False, True]
@@ -122,8 +129,14 @@ def test_the_solved_predicates_are_batched_over_envs():
 
 # -- the stage ----------------------------------------------------------------------------------
 def test_the_benchmark_stage_writes_its_results_and_a_last_json_line(tmp_path):
-    result = run_py("stage=benchmark", "eval.n_envs=8", "benchmark.families=[pen,angels]", "logger=none",
-                    f"run_dir={tmp_path}", timeout=600)
+    result = run_py(
+        "stage=benchmark",
+        "eval.n_envs=8",
+        "benchmark.families=[pen,angels]",
+        "logger=none",
+        f"run_dir={tmp_path}",
+        timeout=600,
+    )
     last = json.loads(result.stdout.strip().splitlines()[-1])["benchmark"]
     assert list(last) == ["pen", "angels"] and last["angels"]["withheld"] == ["zombie", "angel", "killer"]
     for entry in last.values():
@@ -143,11 +156,13 @@ def test_the_benchmark_stage_writes_its_results_and_a_last_json_line(tmp_path):
 
 
 def test_an_unknown_family_is_one_line_naming_it_and_exit_2(tmp_path):
-    result = run_py("stage=benchmark", "benchmark.families=[pen,dragons]", "logger=none", f"run_dir={tmp_path}",
-                    check=False)
+    result = run_py(
+        "stage=benchmark", "benchmark.families=[pen,dragons]", "logger=none", f"run_dir={tmp_path}", check=False
+    )
     assert result.returncode == 2
-    assert result.stderr.strip() == ("error: benchmark.families holds 'dragons', not a family; "
-                                     "choose from angels, barricade, pen, armoury")
+    assert result.stderr.strip() == (
+        "error: benchmark.families holds 'dragons', not a family; choose from angels, barricade, pen, armoury"
+    )
     assert not (tmp_path / "results.json").exists()
 
 
@@ -160,8 +175,14 @@ def test_the_symmetry_script_plays_the_eight_symmetries_of_the_test_map(tmp_path
 
     from conftest import ROOT
 
-    out = subprocess.run([sys.executable, "scripts/test_map_symmetries.py", "--envs", "4", "--threads", "1"],
-                         cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "scripts/test_map_symmetries.py", "--envs", "4", "--threads", "1"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    ).stdout
     rows = json.loads(out.splitlines()[-1])["door_open_real"]
     assert list(rows) == ["id", "rot90", "rot180", "rot270", "flip", "flip_rot90", "flip_rot180", "flip_rot270"]
     for r in rows.values():

@@ -49,8 +49,7 @@ def test_generated_training_tasks_never_hold_any_familys_combination():
     for seed in range(20):
         pool = TaskPool(n_tasks=500, replicas=1, seed=seed)
         assert not any(_holds_any(t) for t in pool.generate())
-        tasks = random_tasks(1000, torch.Generator().manual_seed(seed), withheld=withheld_combinations(),
-                             p_element=0.8)
+        tasks = random_tasks(1000, torch.Generator().manual_seed(seed), withheld=withheld_combinations(), p_element=0.8)
         assert not any(_holds_any(t) for t in tasks)
     seen = set().union(*(t.elements() for t in tasks))
     assert seen >= {"zombie", "angel", "killer", "pickable", "cow", "diggable", "fruit_tree"}
@@ -71,6 +70,7 @@ def test_the_test_derived_recipes_are_marked_and_never_in_the_default_set():
 
     def wall_cells(rows):
         return {(r, c) for r in range(C.SIZE) for c in range(C.SIZE) if rows[r][c] in walls}
+
     test_walls = [wall_cells(symmetry(test_task().rows, s)) for s in range(8)]
     for task in starting_tasks(ALL_STARTING):  # the test map's walls, in any symmetry: marked
         if any(len(wall_cells(task.rows) ^ w) <= 2 for w in test_walls):
@@ -101,7 +101,8 @@ def test_the_benchmark_config_has_a_default_and_a_check_per_option():
     assert list(cfg.benchmark.families) == list(FAMILIES) and cfg.benchmark.split == "test"
     assert _error() == "" and _error("benchmark.families=[pen]", "benchmark.split=validation") == ""
     assert _error("benchmark.families=[pen,dragons]") == (
-        "benchmark.families holds 'dragons', not a family; choose from angels, barricade, pen, armoury")
+        "benchmark.families holds 'dragons', not a family; choose from angels, barricade, pen, armoury"
+    )
     assert _error("benchmark.families=[]") == "benchmark.families is empty; name at least one family"
     assert _error("benchmark.split=train") == "benchmark.split='train' is unknown; choose one of validation, test"
     assert "map_seed" in _error("benchmark.map_seed=x")

@@ -9,8 +9,15 @@ from obelisk.env import GridWorldEnv
 from obelisk.env import cells as C
 from obelisk.tasks import test_task
 from obelisk.worldmodel import WorldModel, WorldModelEnv
-from obelisk.worldmodel.binarise import (binarise, keep_counts, neighbour_weights, plane, take_moves,
-                                         threshold, top_cells)
+from obelisk.worldmodel.binarise import (
+    binarise,
+    keep_counts,
+    neighbour_weights,
+    plane,
+    take_moves,
+    threshold,
+    top_cells,
+)
 
 
 def test_top_cells_keeps_the_highest_scores_and_breaks_ties_by_the_lowest_index():
@@ -86,7 +93,7 @@ def test_moves_draws_each_step_in_proportion_to_ds_weights():
 def test_moves_refuses_a_cell_wanted_by_two_or_not_empty_before_as_the_simulator_does():
     prev = torch.zeros(1, C.BINARY_SIZE)
     prev[0, plane(C.ZOMBIE).start + 39] = prev[0, plane(C.ANGEL).start + 41] = 1.0  # both want 40
-    prev[0, plane(C.COW).start + 10] = prev[0, plane(C.STONE).start + 11] = 1.0     # the cow wants a stone's cell
+    prev[0, plane(C.COW).start + 10] = prev[0, plane(C.STONE).start + 11] = 1.0  # the cow wants a stone's cell
     logits = torch.full((1, C.BINARY_SIZE), -30.0)
     for code, cell in ((C.ZOMBIE, 40), (C.ANGEL, 40), (C.COW, 11), (C.STONE, 11)):
         logits[0, plane(code).start + cell] = 0.0
@@ -124,8 +131,9 @@ def test_threshold_is_the_decoders_own_binarisation():
 def test_counts_and_moves_keep_the_test_tasks_imagined_mobs_over_a_whole_trial(how):
     torch.manual_seed(0)
     sim = GridWorldEnv([test_task()], replicas=8, seed=0)
-    env = WorldModelEnv(WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=4),
-                        like=sim, seed=0, binarise=how)
+    env = WorldModelEnv(
+        WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=4), like=sim, seed=0, binarise=how
+    )
     obs = env.rollout(30)["next", "binary_obs"]  # random actions, an untrained model
     start = sim.reset()["binary_obs"]
     for code in C.CHARACTERS:
@@ -147,8 +155,7 @@ def test_moves_repeats_under_the_envs_seed_and_differs_under_another():
 def test_an_unknown_binarisation_is_refused_in_one_line():
     sim = GridWorldEnv([test_task()], replicas=2)
     with pytest.raises(ValueError, match=r"thinking.binarise='round' is unknown; choose one of threshold"):
-        WorldModelEnv(WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=4), like=sim,
-                      binarise="round")
+        WorldModelEnv(WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=4), like=sim, binarise="round")
     with pytest.raises(ValueError, match="thinking.binarise"):
         binarise("round", torch.zeros(1, C.BINARY_SIZE), torch.zeros(1, C.BINARY_SIZE))
 
@@ -159,8 +166,10 @@ def test_encoded_thinking_binarises_as_asked_and_keeps_the_true_states_character
     torch.manual_seed(0)
     model = WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=4)
     start = GridWorldEnv([test_task()], replicas=4, seed=0).reset()["binary_obs"]
-    shown = {how: EncodedEnv(GridWorldEnv([test_task()], replicas=4, seed=0), model, binarise=how).rollout(5)
-             for how in ("threshold", "moves")}
+    shown = {
+        how: EncodedEnv(GridWorldEnv([test_task()], replicas=4, seed=0), model, binarise=how).rollout(5)
+        for how in ("threshold", "moves")
+    }
     for code in C.CHARACTERS:
         counts = shown["moves"]["next", "binary_obs"][:, :, plane(code)].sum(-1)
         assert torch.equal(counts, start[:, None, plane(code)].sum(-1).expand(4, 5))

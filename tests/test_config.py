@@ -39,13 +39,20 @@ def error_of(*overrides) -> str:
 
 
 def _files(directory):
-    return sorted(os.path.relpath(os.path.join(d, f), directory)
-                  for d, _, names in os.walk(directory) for f in names)
+    return sorted(os.path.relpath(os.path.join(d, f), directory) for d, _, names in os.walk(directory) for f in names)
 
 
-SHIPPED = [[], ["preset=cpu"], ["preset=paper"], ["preset=smoke"], ["curriculum=smoke"],
-           ["worldmodel=small"], *([f"thinking={t}"] for t in ("blank", "encoded", "none", "simulator")),
-           *([f"logger={b}"] for b in ("csv", "none", "tensorboard")), ["experiment=research/layout"]]
+SHIPPED = [
+    [],
+    ["preset=cpu"],
+    ["preset=paper"],
+    ["preset=smoke"],
+    ["curriculum=smoke"],
+    ["worldmodel=small"],
+    *([f"thinking={t}"] for t in ("blank", "encoded", "none", "simulator")),
+    *([f"logger={b}"] for b in ("csv", "none", "tensorboard")),
+    ["experiment=research/layout"],
+]
 
 
 @pytest.mark.parametrize("overrides", SHIPPED, ids=[" ".join(o) or "default" for o in SHIPPED])
@@ -54,31 +61,34 @@ def test_the_shipped_configs_validate(overrides):
 
 
 BAD = [  # (overrides, what the one-line message must say)
-    (["thinking=simulator", "thinking.probes.hide=[ghost]"],
-     "thinking.probes.hide holds 'ghost', not a cell; choose from agent, angel, "),
-    (["thinking=dream"], "Could not find 'thinking/dream'; Available options in 'thinking': "
-                         "blank, encoded, none, simulator, worldmodel"),
+    (
+        ["thinking=simulator", "thinking.probes.hide=[ghost]"],
+        "thinking.probes.hide holds 'ghost', not a cell; choose from agent, angel, ",
+    ),
+    (
+        ["thinking=dream"],
+        "Could not find 'thinking/dream'; Available options in 'thinking': blank, encoded, none, simulator, worldmodel",
+    ),
     (["logger=kafka"], "Could not find 'logger/kafka'"),
     (["thinking.probes.plan=dance"], "thinking.probes.plan='dance' is unknown; choose one of None, angel_door"),
     (["eval.actions=greedy"], "eval.actions='greedy' is unknown; choose one of sample, mode"),
     (["train.keep=best"], "train.keep='best' is unknown; choose one of last, best_validation"),
-    (["thinking.binarise=round"],
-     "thinking.binarise='round' is unknown; choose one of threshold, sample, counts, moves"),
+    (
+        ["thinking.binarise=round"],
+        "thinking.binarise='round' is unknown; choose one of threshold, sample, counts, moves",
+    ),
     (["worldmodel.autoencoder.obs_loss=l1"], "worldmodel.autoencoder.obs_loss='l1' is unknown; choose one of mse, bce"),
     (["worldmodel.sizes.decoder_kernel=2"], "worldmodel.sizes.decoder_kernel=2 is unknown; choose one of 0, 1, 3, 5"),
     (["thinking=worldmodel", "thinking.probes.plan=kill"], "thinking.probes need thinking.mode=simulator"),
-    (["train.episodes=abc"], "train.episodes=abc: Value 'abc' of type 'str' could not be "
-                             "converted to Integer"),
+    (["train.episodes=abc"], "train.episodes=abc: Value 'abc' of type 'str' could not be converted to Integer"),
     (["resume=maybe"], "resume=maybe: Value 'maybe' is not a valid bool"),
-    (["agent.net.hiden_size=3"], "Could not override 'agent.net.hiden_size': "
-                                 "Key 'hiden_size' not in 'NetConfig'"),
+    (["agent.net.hiden_size=3"], "Could not override 'agent.net.hiden_size': Key 'hiden_size' not in 'NetConfig'"),
     (["curriculum.replicas=-1"], "curriculum.replicas=-1 must be >= 1"),
     (["curriculum.n_tasks=0"], "curriculum.n_tasks=0 must be >= 1"),
     (["curriculum.keep_starting=-1"], "curriculum.keep_starting=-1 must be >= 0"),
     (["train.episodes=0"], "train.episodes=0 must be >= 1"),
     (["eval.n_envs=-5"], "eval.n_envs=-5 must be >= 1"),
-    (["logger.backend=kafka"], "logger.backend='kafka' is unknown; choose one of "
-                               "wandb, csv, tensorboard, none"),
+    (["logger.backend=kafka"], "logger.backend='kafka' is unknown; choose one of wandb, csv, tensorboard, none"),
     (["stage=trian_agent"], f"stage='trian_agent' is unknown; choose one of {STAGES}"),
     (["thinking.mode=dream"], "thinking.mode='dream' is unknown"),
     (["env.dynamics.zombie_chase_p=1.5"], "env.dynamics.zombie_chase_p=1.5 must be in [0, 1]"),
@@ -87,20 +97,27 @@ BAD = [  # (overrides, what the one-line message must say)
     (["device=gpu"], "device='gpu' is unknown"),
     (["worldmodel.sizes.hiden_predictor=3"], "Key 'hiden_predictor' not in 'WorldModelSizes'"),
     (["worldmodel.predictor.steps=0"], "worldmodel.predictor.steps=0 must be >= 1"),
-    (["worldmodel.autoencoder.lr=fast"], "worldmodel.autoencoder.lr=fast: Value 'fast' of type 'str' "
-                                         "could not be converted to Float"),
+    (
+        ["worldmodel.autoencoder.lr=fast"],
+        "worldmodel.autoencoder.lr=fast: Value 'fast' of type 'str' could not be converted to Float",
+    ),
     (["worldmodel.sizes.latent_bits=24"], "worldmodel.sizes.latent_bits=24 must be in [1, 16]"),
     (["agent.net.egocentric_radius=9"], "agent.net.egocentric_radius=9 must be in [0, 8]"),
-    (["eval.modes=[simulator,decoy]"], "eval.modes holds 'decoy', which imagines another task of a pool; "
-                                       "set eval.pool_file"),
-    (["curriculum.starting_tasks=[kill_cows,fly]"], "curriculum.starting_tasks: unknown or no task names "
-                                                     "['fly']"),
+    (
+        ["eval.modes=[simulator,decoy]"],
+        "eval.modes holds 'decoy', which imagines another task of a pool; set eval.pool_file",
+    ),
+    (["curriculum.starting_tasks=[kill_cows,fly]"], "curriculum.starting_tasks: unknown or no task names ['fly']"),
     (["curriculum.warmup_tasks=[dig_ahead,dig]"], "curriculum.warmup_tasks: unknown or no task names ['dig']"),
-    (["curriculum.warmup_thinking=dream"], "curriculum.warmup_thinking='dream' is unknown; "
-                                           "choose one of None, simulator, none"),
+    (
+        ["curriculum.warmup_thinking=dream"],
+        "curriculum.warmup_thinking='dream' is unknown; choose one of None, simulator, none",
+    ),
     (["curriculum.warmup_episodes=-1"], "curriculum.warmup_episodes=-1 must be >= 0"),
-    (["curriculum.baseline=second_trial"], "curriculum.baseline='second_trial' is unknown; "
-                                           "choose one of first_trial, blank"),
+    (
+        ["curriculum.baseline=second_trial"],
+        "curriculum.baseline='second_trial' is unknown; choose one of first_trial, blank",
+    ),
 ]
 
 
@@ -136,7 +153,8 @@ def test_a_bad_pool_file_fails_in_one_line_naming_it(tmp_path):
     a_map = tmp_path / "map.txt"
     a_map.write_text(tasks.TEST_TASK_ASCII)
     assert error_of(f"eval.pool_file={good}", f"eval.task_file={a_map}") == (
-        "eval.task_file and eval.pool_file are both set; choose one")
+        "eval.task_file and eval.pool_file are both set; choose one"
+    )
 
 
 def test_a_withheld_task_is_refused_in_training():
@@ -144,8 +162,9 @@ def test_a_withheld_task_is_refused_in_training():
     before = list(pool.tasks)
     with pytest.raises(WithheldTaskError) as err:
         pool.set_tasks([tasks.test_task(), tasks.test_task()])
-    assert one_line(err.value) == ("task test contains the withheld combination zombie+angel+killer; "
-                                   "training tasks must not")
+    assert one_line(err.value) == (
+        "task test contains the withheld combination zombie+angel+killer; training tasks must not"
+    )
     assert pool.tasks == before
 
 
@@ -195,8 +214,7 @@ def test_cuda_without_cuda_is_refused_in_one_line(tmp_path):
 
 def test_run_py_bad_value_leaves_no_checkpoint(tmp_path):
     run_dir = tmp_path / "run"
-    result = run_py("stage=train_agent", *SMOKE, "curriculum.replicas=-1", f"hydra.run.dir={run_dir}",
-                    check=False)
+    result = run_py("stage=train_agent", *SMOKE, "curriculum.replicas=-1", f"hydra.run.dir={run_dir}", check=False)
     assert _single_error_line(result) == "error: curriculum.replicas=-1 must be >= 1"
     assert not [f for f in _files(run_dir) if f.endswith(".pt") or ".tmp-" in f]
 
@@ -208,8 +226,7 @@ def test_run_py_truncated_checkpoint_is_refused_and_kept(tmp_path, monkeypatch):
     AgentTrainer(compose_config(*SMOKE, f"run_dir={run_dir}"), str(path)).save()
     half = path.read_bytes()[: path.stat().st_size // 2]
     path.write_bytes(half)
-    result = run_py("stage=train_agent", *SMOKE, f"hydra.run.dir={run_dir}", "resume=true",
-                    check=False)
+    result = run_py("stage=train_agent", *SMOKE, f"hydra.run.dir={run_dir}", "resume=true", check=False)
     assert _single_error_line(result).startswith(f"error: checkpoint {path} is truncated or corrupt")
     assert path.read_bytes() == half
     assert not [f for f in _files(run_dir) if ".tmp-" in f or f == "agent.pt"]
@@ -218,9 +235,13 @@ def test_run_py_truncated_checkpoint_is_refused_and_kept(tmp_path, monkeypatch):
 def test_launcher_configscompose_config():
     joblib = compose_config("hydra/launcher=joblib", "hydra.launcher.n_jobs=2", hydra=True).hydra.launcher
     assert joblib._target_.endswith("JoblibLauncher") and joblib.n_jobs == 2
-    slurm = compose_config("hydra/launcher=submitit_slurm", "hydra.launcher.partition=gpu",
-                     "hydra.launcher.gpus_per_node=1", "hydra.launcher.timeout_min=720",
-                     hydra=True).hydra.launcher
+    slurm = compose_config(
+        "hydra/launcher=submitit_slurm",
+        "hydra.launcher.partition=gpu",
+        "hydra.launcher.gpus_per_node=1",
+        "hydra.launcher.timeout_min=720",
+        hydra=True,
+    ).hydra.launcher
     assert slurm._target_.endswith("SlurmLauncher")
     assert (slurm.partition, slurm.gpus_per_node, slurm.timeout_min) == ("gpu", 1, 720)
     for launcher in (joblib, slurm):

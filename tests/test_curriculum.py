@@ -48,8 +48,10 @@ def test_starting_tasks_can_be_chosen_by_name_and_unknown_names_are_refused():
 def test_the_layout_set_is_the_test_task_split_into_two_allowed_tasks():
     layout = starting_tasks(LAYOUT_STARTING)
     assert len(layout) == 10 and not any(t.contains_all(DEFAULT_WITHHELD) for t in layout)
-    test, (dig, free) = test_task().rows, [starting_tasks([n])[0].rows for n in
-                                           ("dig_the_door", "free_the_angels_here")]
+    test, (dig, free) = (
+        test_task().rows,
+        [starting_tasks([n])[0].rows for n in ("dig_the_door", "free_the_angels_here")],
+    )
     walls = {C.STONE, C.DIGGABLE, C.PICKABLE}
     for r in range(C.SIZE):  # the same walls, the same doors' cells and the same agent's cell
         for c in range(C.SIZE):
@@ -57,8 +59,9 @@ def test_the_layout_set_is_the_test_task_split_into_two_allowed_tasks():
                 assert (rows[r][c] in walls) == (test[r][c] in walls), (r, c)
                 assert (rows[r][c] == C.AGENT) == (test[r][c] == C.AGENT)
     assert dig[5][4] == test[5][4] == C.KILLER and free[2][3] == C.PICKABLE
-    assert [list(row) for row in free[3:]] == [[C.EMPTY if x == C.KILLER else x for x in row]
-                                         for row in test[3:]]  # the mobs of the test task, no killer
+    assert [list(row) for row in free[3:]] == [
+        [C.EMPTY if x == C.KILLER else x for x in row] for row in test[3:]
+    ]  # the mobs of the test task, no killer
 
 
 def test_the_test_task_is_refused_in_training_mode():
@@ -76,13 +79,16 @@ def test_100k_generated_tasks_never_hold_the_withheld_combination():
 
 
 @settings(max_examples=25, deadline=None)
-@given(seed=st.integers(0, 2**31 - 1),
-       withheld=st.lists(st.sampled_from(ELEMENTS), min_size=1, max_size=4, unique=True),
-       p_element=st.floats(0.0, 1.0), p_rooms=st.floats(0.0, 1.0))
-def test_generated_tasks_parse_back_have_one_agent_and_avoid_any_withheld_set(
-        seed, withheld, p_element, p_rooms):
-    tasks = random_tasks(200, torch.Generator().manual_seed(seed), withheld=withheld,
-                         p_element=p_element, p_rooms=p_rooms)
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    withheld=st.lists(st.sampled_from(ELEMENTS), min_size=1, max_size=4, unique=True),
+    p_element=st.floats(0.0, 1.0),
+    p_rooms=st.floats(0.0, 1.0),
+)
+def test_generated_tasks_parse_back_have_one_agent_and_avoid_any_withheld_set(seed, withheld, p_element, p_rooms):
+    tasks = random_tasks(
+        200, torch.Generator().manual_seed(seed), withheld=withheld, p_element=p_element, p_rooms=p_rooms
+    )
     for task in tasks:
         assert not task.contains_all(withheld)
         assert Task.from_ascii(task.to_ascii(), name=task.name) == task  # also: exactly one agent
@@ -118,11 +124,11 @@ def test_the_pool_starts_as_the_starting_tasks_tiled():
 def test_score_exact_numbers():
     # 2 tasks x 3 replicas x 2 trials. Task 0 gains 3, 0, 0: mean 1, std sqrt(2).
     # Task 1 gains 1, 1, 1: mean 1, std 0. Task 2 gains -2 each: mean -2, std 0.
-    rewards = torch.tensor([[0., 3.], [1., 1.], [2., 2.],
-                            [0., 1.], [1., 2.], [-1., 0.],
-                            [2., 0.], [3., 1.], [4., 2.]])
+    rewards = torch.tensor(
+        [[0.0, 3.0], [1.0, 1.0], [2.0, 2.0], [0.0, 1.0], [1.0, 2.0], [-1.0, 0.0], [2.0, 0.0], [3.0, 1.0], [4.0, 2.0]]
+    )
     grand_mean = 0.0  # (1 + 1 - 2) / 3
-    expected = torch.tensor([(1 - grand_mean) / (1 + 2 ** 0.5), 1.0, -2.0])
+    expected = torch.tensor([(1 - grand_mean) / (1 + 2**0.5), 1.0, -2.0])
     assert torch.allclose(TaskPool.score(rewards, replicas=3), expected)
     # Only the first and last trials count.
     middle = torch.cat([rewards[:, :1], torch.full((9, 2), 99.0), rewards[:, 1:]], 1)
@@ -170,6 +176,7 @@ def test_a_full_cycle_with_observe_and_the_state_dict_round_trip(tmp_path):
 
 def test_the_state_dict_keeps_reward_scales_and_reads_older_ones_as_one():
     from dataclasses import replace
+
     pool = TaskPool(n_tasks=4, replicas=1)
     pool.set_tasks([replace(t, reward_scale=-1.0 if i % 2 else 1.0) for i, t in enumerate(pool.tasks)])
     restored = TaskPool(n_tasks=4, replicas=1)
@@ -220,8 +227,7 @@ def test_keep_starting_never_replaces_the_first_slots_even_when_they_score_lowes
     candidates = pool.generate()
     slots = pool.replace(current, candidates, torch.arange(20.0), episode=1000)
     assert slots == [10, 11]
-    assert pool.tasks[:10] == before[:10] and [t.name for t in pool.tasks[:10]] == [
-        t.name for t in starting_tasks()]
+    assert pool.tasks[:10] == before[:10] and [t.name for t in pool.tasks[:10]] == [t.name for t in starting_tasks()]
     assert pool.tasks[10] is candidates[19] and pool.tasks[11] is candidates[18]
 
 
@@ -231,8 +237,9 @@ def test_keep_starting_out_of_range_is_refused():
 
 
 def test_the_warmup_is_a_prefix_of_pretraining_and_needs_its_tasks():
-    pool = TaskPool(n_tasks=3, replicas=1, pretrain_episodes=5, warmup_episodes=2,
-                    warmup_tasks=["dig_ahead", "dig_the_door"])
+    pool = TaskPool(
+        n_tasks=3, replicas=1, pretrain_episodes=5, warmup_episodes=2, warmup_tasks=["dig_ahead", "dig_the_door"]
+    )
     assert [t.name for t in pool.tasks_for(1)] == ["dig_ahead", "dig_the_door", "dig_ahead"]
     assert pool.tasks_for(2) is pool.tasks and pool.in_pretraining(4) and not pool.generation_due(4)
     with pytest.raises(ValueError, match="warmup_episodes=6 needs warmup_tasks and must be between"):
@@ -243,6 +250,7 @@ def test_the_warmup_is_a_prefix_of_pretraining_and_needs_its_tasks():
 
 def test_the_zombie_door_tasks_are_the_test_task_with_trees_for_its_angels_both_ways_round():
     from obelisk.tasks.development import ZOMBIE_DOOR_STARTING
+
     tasks = starting_tasks(ZOMBIE_DOOR_STARTING)
     assert len(tasks) == 12 and not any(t.contains_all(DEFAULT_WITHHELD) for t in tasks)
     left, right = starting_tasks(["dig_the_door_zombies", "dig_the_door_zombies_mirror"])
@@ -250,12 +258,15 @@ def test_the_zombie_door_tasks_are_the_test_task_with_trees_for_its_angels_both_
     test = test_task().rows
     assert left.rows[2:] == test[2:]  # the same walls, doors, agent, killer and zombies
     # the angels' room: fruit trees along its top row (as dig_the_door), the rest empty
-    assert [list(row) for row in left.rows[:2]] == [[C.TREE if x == C.ANGEL else x for x in test[0]],
-                                                   [C.EMPTY if x == C.ANGEL else x for x in test[1]]]
+    assert [list(row) for row in left.rows[:2]] == [
+        [C.TREE if x == C.ANGEL else x for x in test[0]],
+        [C.EMPTY if x == C.ANGEL else x for x in test[1]],
+    ]
 
 
 def test_the_state_dict_keeps_fruit_scales():
     from obelisk.tasks.library import starting_tasks
+
     pool = TaskPool(n_tasks=2, replicas=1, starting_tasks=["dig_the_door", "dig_the_door_poison"])
     assert [t.fruit_scale for t in pool.tasks] == [1.0, -1.0]
     restored = TaskPool(n_tasks=2, replicas=1)
@@ -266,6 +277,7 @@ def test_the_state_dict_keeps_fruit_scales():
 
 def test_the_state_dict_keeps_angel_kill_scales_of_the_cursed_twins():
     from obelisk.tasks.library import starting_tasks
+
     names = ["free_the_angels_here", "free_the_angels_here_cursed"]
     pool = TaskPool(n_tasks=2, replicas=1, starting_tasks=names)
     assert [t.angel_kill_scale for t in pool.tasks] == [1.0, -1.0]

@@ -51,14 +51,37 @@ def dashboard(tmp_path_factory):
 
     run_dir = tmp_path_factory.mktemp("run")
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        cfg = compose("config", overrides=["stage=train_agent", "preset=smoke", "thinking=simulator",
-                                           "logger=tensorboard", "logger.csv=false", "train.episodes=6",
-                                           "train.eval_every=1", f"run_dir={run_dir}"])
+        cfg = compose(
+            "config",
+            overrides=[
+                "stage=train_agent",
+                "preset=smoke",
+                "thinking=simulator",
+                "logger=tensorboard",
+                "logger.csv=false",
+                "train.episodes=6",
+                "train.eval_every=1",
+                f"run_dir={run_dir}",
+            ],
+        )
     run_stage(cfg)
     port = _free_port()
-    server = subprocess.Popen([sys.executable, "-m", "tensorboard.main", "--logdir", str(run_dir), "--host",
-                               "127.0.0.1", "--port", str(port), "--load_fast=false"],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    server = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "tensorboard.main",
+            "--logdir",
+            str(run_dir),
+            "--host",
+            "127.0.0.1",
+            "--port",
+            str(port),
+            "--load_fast=false",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     try:
         yield f"http://127.0.0.1:{port}", run_dir
     finally:
@@ -88,10 +111,21 @@ def test_headless_chromium_shows_the_curve(dashboard):
     url, run_dir = dashboard
     _get(f"{url}/data/plugin/scalars/scalars?run=tb/run&tag=eval/trial4_reward")
     shot = run_dir / "dashboard.png"
-    subprocess.run([CHROMIUM, "--headless=old", "--no-sandbox", "--window-size=1000,450",
-                    "--virtual-time-budget=30000", f"--screenshot={shot}",
-                    f"{url}/#scalars&tagFilter=eval%2Ftrial4_reward&_smoothingWeight=0"],
-                   check=True, capture_output=True, timeout=120, env=dict(os.environ, HOME=str(run_dir)))
+    subprocess.run(
+        [
+            CHROMIUM,
+            "--headless=old",
+            "--no-sandbox",
+            "--window-size=1000,450",
+            "--virtual-time-budget=30000",
+            f"--screenshot={shot}",
+            f"{url}/#scalars&tagFilter=eval%2Ftrial4_reward&_smoothingWeight=0",
+        ],
+        check=True,
+        capture_output=True,
+        timeout=120,
+        env=dict(os.environ, HOME=str(run_dir)),
+    )
     chart = image.imread(shot)[170:, 280:, :3]  # below the tag filter, right of the runs pane
     line = (np.abs(chart - np.array(RUN_COLOUR)) < 0.08).all(-1).sum()
     assert line > 300, f"{shot} shows no curve ({line} pixels of the run's colour)"

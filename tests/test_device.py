@@ -48,8 +48,11 @@ def test_the_stand_in_refuses_what_cuda_refuses(accel):
         randomness.uniform((3,), randomness.make_generator(accel, 0), "cpu")
 
 
-IMAGINATIONS = (["none", "simulator", "blank", "planned"] + [f"worldmodel-{b}" for b in BINARISATIONS]
-                + [f"encoded-{b}" for b in BINARISATIONS])
+IMAGINATIONS = (
+    ["none", "simulator", "blank", "planned"]
+    + [f"worldmodel-{b}" for b in BINARISATIONS]
+    + [f"encoded-{b}" for b in BINARISATIONS]
+)
 
 
 def _score_plans_outside(task, plan: str) -> None:
@@ -83,9 +86,16 @@ def test_every_imagination_steps_on_the_device(accel, imagination):
 
 
 # Every option of the update, and a generation event (blank baseline) before the first episode.
-EVERY_OPTION = ["agent.loss.gradient=rollout", "curriculum.random_flip=true", "agent.loss.advantage=mc",
-                "agent.loss.per_task_advantage=true", "agent.loss.imagined_reward_coeff=0.1",
-                "agent.net.egocentric_radius=2", "curriculum.pretrain_episodes=0", "curriculum.baseline=blank"]
+EVERY_OPTION = [
+    "agent.loss.gradient=rollout",
+    "curriculum.random_flip=true",
+    "agent.loss.advantage=mc",
+    "agent.loss.per_task_advantage=true",
+    "agent.loss.imagined_reward_coeff=0.1",
+    "agent.net.egocentric_radius=2",
+    "curriculum.pretrain_episodes=0",
+    "curriculum.baseline=blank",
+]
 
 
 @pytest.mark.parametrize("extras", [[], EVERY_OPTION], ids=["plain", "every_option"])
@@ -127,8 +137,7 @@ def test_the_worldmodel_stage_trains_on_the_configured_device(accel, smoke_cfg, 
         def commit(self, flush=True):
             pass
 
-    cfg = smoke_cfg(f"device={accel.type}", *SHORT, "worldmodel.autoencoder.steps=2",
-                    "worldmodel.predictor.steps=2")
+    cfg = smoke_cfg(f"device={accel.type}", *SHORT, "worldmodel.autoencoder.steps=2", "worldmodel.predictor.steps=2")
     trainer = AgentTrainer(cfg, str(tmp_path / "a.pt"))  # its agent is on the device
     model, metrics = train_worldmodel(cfg, trainer.agent, NoLogger(), str(tmp_path))
     assert all(_on(accel, p) for p in model.parameters()) and "heldout/bit_error_rate" in metrics
@@ -136,8 +145,13 @@ def test_the_worldmodel_stage_trains_on_the_configured_device(accel, smoke_cfg, 
 
 @pytest.mark.skipif(torch.cuda.is_available(), reason="this torch has CUDA")
 def test_the_gpu_check_stops_in_one_line_without_cuda():
-    result = subprocess.run([sys.executable, os.path.join(ROOT, "benchmarks", "gpu_check.py")],
-                            capture_output=True, text=True, timeout=120, cwd=ROOT)
+    result = subprocess.run(
+        [sys.executable, os.path.join(ROOT, "benchmarks", "gpu_check.py")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=ROOT,
+    )
     lines = result.stderr.strip().splitlines()
     assert result.returncode == 2 and result.stdout == "" and len(lines) == 1, result.stderr
     assert lines[0].startswith("error: benchmarks/gpu_check.py needs a GPU: device='cuda' is not available: ")

@@ -47,7 +47,7 @@ def test_output_layout():
     env = GridWorldEnv([test_task()], replicas=2, seed=0, max_steps=3)
     td = env.reset()
     assert td["observation"].shape == (2, C.OBS_SIZE)
-    assert torch.equal(td["binary_obs"], td["observation"][:, :C.BINARY_SIZE])
+    assert torch.equal(td["binary_obs"], td["observation"][:, : C.BINARY_SIZE])
     assert td["observation"][:, C.PREV_ACTION].sum() == 0 and td["observation"][0, C.LAST_TRIAL] == 1
     out = env.rand_step(td)["next"]
     one_hot = out["observation"][:, C.PREV_ACTION]
@@ -141,6 +141,7 @@ def test_withheld_tasks_raise_naming_the_task():
 def test_a_tasks_reward_scale_multiplies_its_rewards_only():
     """The same world and actions; the rewards of the task with scale -1 are negated, others kept."""
     from dataclasses import replace
+
     tasks = mixed_tasks()
     scaled = [tasks[0], replace(tasks[1], reward_scale=-1.0), tasks[2]]
     obs, rewards = rollout(GridWorldEnv(tasks, replicas=2, seed=5))
@@ -148,14 +149,16 @@ def test_a_tasks_reward_scale_multiplies_its_rewards_only():
     assert rewards[:, 2:4].abs().sum() > 0  # the test task's zombies touch the agent
     assert torch.equal(rewards_scaled[:, 2:4], -rewards[:, 2:4])
     assert torch.equal(rewards_scaled[:, :2], rewards[:, :2]) and torch.equal(rewards_scaled[:, 4:], rewards[:, 4:])
-    assert torch.equal(obs_scaled[..., :C.PREV_REWARD], obs[..., :C.PREV_REWARD])
+    assert torch.equal(obs_scaled[..., : C.PREV_REWARD], obs[..., : C.PREV_REWARD])
 
 
 def test_a_tasks_fruit_scale_changes_the_fruits_reward_alone():
     """Eat the tree to the right, wait, eat it again (it regrows in 10 steps): +1 each time,
     -1 each time with the fruit poison; the zombie's touches are kept as they are."""
     from dataclasses import replace
-    food = Task.from_ascii("""
+
+    food = Task.from_ascii(
+        """
         .........
         .........
         .........
@@ -165,7 +168,9 @@ def test_a_tasks_fruit_scale_changes_the_fruits_reward_alone():
         ...Z.....
         .........
         .........
-    """, name="tree_and_zombie")
+    """,
+        name="tree_and_zombie",
+    )
     eats = [torch.tensor([a]) for a in [C.RIGHT] + [C.NOOP] * 10 + [C.RIGHT]]
     _, food_rewards = rollout(GridWorldEnv([food], seed=3), eats)
     _, poison_rewards = rollout(GridWorldEnv([replace(food, fruit_scale=-1.0)], seed=3), eats)
@@ -181,7 +186,9 @@ def test_a_tasks_angel_kill_scale_changes_the_angels_kill_reward_alone():
     """A walled-in angel kills the walled-in zombie beside it in step 1: +2, or -2 in the cursed
     twin; the free zombie's touches are kept, and the world is the same."""
     from dataclasses import replace
-    blessed = Task.from_ascii("""
+
+    blessed = Task.from_ascii(
+        """
         #####....
         #AZ##....
         #####....
@@ -191,20 +198,23 @@ def test_a_tasks_angel_kill_scale_changes_the_angels_kill_reward_alone():
         .........
         .........
         .........
-    """, name="walled_angel")
+    """,
+        name="walled_angel",
+    )
     steps = [torch.tensor([C.NOOP])] * 4
     obs, blessed_rewards = rollout(GridWorldEnv([blessed], seed=2), steps)
     obs_cursed, cursed_rewards = rollout(GridWorldEnv([replace(blessed, angel_kill_scale=-1.0)], seed=2), steps)
     kill = torch.tensor([2.0, 0.0, 0.0, 0.0])
     assert (blessed_rewards.flatten() - kill != 0).any()  # the free zombie touches the agent
     assert torch.equal(cursed_rewards.flatten(), blessed_rewards.flatten() - 2 * kill)
-    assert torch.equal(obs_cursed[..., :C.PREV_REWARD], obs[..., :C.PREV_REWARD])
+    assert torch.equal(obs_cursed[..., : C.PREV_REWARD], obs[..., : C.PREV_REWARD])
     assert Task.flip_lr(replace(blessed, angel_kill_scale=-1.0)).angel_kill_scale == -1.0
 
 
 def test_poison_fruit_costs_what_food_pays_whenever_it_is_eaten():
     """Bump into the tree every step: it is also eaten in the very steps it fruits again."""
     from dataclasses import replace
+
     food = Task.from_ascii("\n".join(["....T....", "....@...."] + ["........."] * 7), name="bump")
     bump = [torch.full((1,), C.UP)] * 30
     _, food_rewards = rollout(GridWorldEnv([food], seed=0), bump)

@@ -21,8 +21,12 @@ def thinking(mode: str) -> ThinkingEnv:
     if mode == "none":
         return ThinkingEnv(real, None, 0, trial_steps=30)
     rewards = {"zombie_killed_by_angel": -4.0} if mode == "shadow" else None
-    return ThinkingEnv(real, simulator_like(real, seed=1, rewards=rewards), blank_imagination=mode == "blank",
-                       reveal_real_trial=mode != "unrevealed")
+    return ThinkingEnv(
+        real,
+        simulator_like(real, seed=1, rewards=rewards),
+        blank_imagination=mode == "blank",
+        reveal_real_trial=mode != "unrevealed",
+    )
 
 
 def episodes(mode: str, agent, grad: bool = False):
@@ -66,12 +70,18 @@ def test_with_the_graph_kept_the_embeddings_backpropagate_alike():
 def test_a_training_episode_gives_the_same_gradients_and_metrics(smoke_cfg, tmp_path, gradient):
     runs = []
     for fast in (False, True):
-        cfg = smoke_cfg(f"train.fast_rollout={str(fast).lower()}", f"agent.loss.gradient={gradient}",
-                        "agent.net.sparse_input=false")
+        cfg = smoke_cfg(
+            f"train.fast_rollout={str(fast).lower()}", f"agent.loss.gradient={gradient}", "agent.net.sparse_input=false"
+        )
         trainer = AgentTrainer(cfg, str(tmp_path / "a.pt"))
         metrics = trainer.train_episode()
-        runs.append((metrics, [p.grad.clone() for p in trainer.agent.parameters()],
-                     [p.detach().clone() for p in trainer.agent.parameters()]))
+        runs.append(
+            (
+                metrics,
+                [p.grad.clone() for p in trainer.agent.parameters()],
+                [p.detach().clone() for p in trainer.agent.parameters()],
+            )
+        )
     (plain_metrics, plain_grads, plain_weights), (fast_metrics, fast_grads, fast_weights) = runs
     assert plain_metrics == pytest.approx(fast_metrics, rel=1e-6, abs=1e-7)
     for plain, fast in zip(plain_grads + plain_weights, fast_grads + fast_weights):

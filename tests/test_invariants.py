@@ -9,8 +9,7 @@ from obelisk.env import cells as C
 from obelisk.env import rules
 from obelisk.env.rules import Dynamics, Rewards, World
 
-REWARDS = Rewards(zombie_killed=2.0, zombie_killed_by_angel=3.0, cow_killed=1.0, fruit=4.0,
-                  zombie_touch=-4.0)
+REWARDS = Rewards(zombie_killed=2.0, zombie_killed_by_angel=3.0, cow_killed=1.0, fruit=4.0, zombie_touch=-4.0)
 BATCH = 4
 
 
@@ -21,11 +20,9 @@ def worlds(draw) -> World:
     grid = torch.tensor(cells, dtype=torch.uint8).view(BATCH, 81)
     agents = draw(st.lists(st.integers(0, 80), min_size=BATCH, max_size=BATCH))
     grid[torch.arange(BATCH), torch.tensor(agents)] = C.AGENT
-    carried = draw(st.lists(st.sampled_from([C.EMPTY, C.PICKABLE, C.KILLER]),
-                            min_size=BATCH, max_size=BATCH))
+    carried = draw(st.lists(st.sampled_from([C.EMPTY, C.PICKABLE, C.KILLER]), min_size=BATCH, max_size=BATCH))
     regrow = (grid == C.EMPTY_TREE).to(torch.uint8) * draw(st.integers(0, 5))
-    return World(grid.view(BATCH, 9, 9), torch.tensor(carried, dtype=torch.uint8),
-                 regrow.view(BATCH, 9, 9))
+    return World(grid.view(BATCH, 9, 9), torch.tensor(carried, dtype=torch.uint8), regrow.view(BATCH, 9, 9))
 
 
 def counts(world: World) -> dict:
@@ -48,8 +45,7 @@ def play(world: World, actions, seed: int, chase_p: float):
         world = after
 
 
-STEPS = st.lists(st.lists(st.integers(0, 8), min_size=BATCH, max_size=BATCH), min_size=1,
-                 max_size=12)
+STEPS = st.lists(st.lists(st.integers(0, 8), min_size=BATCH, max_size=BATCH), min_size=1, max_size=12)
 
 
 @settings(max_examples=25, deadline=None)
@@ -71,7 +67,7 @@ def test_counts_never_grow_agent_stays_single_stone_stays(world, actions, seed, 
 def test_observation_planes_encode_the_grid(world, actions, seed):
     for _, after, _ in play(world, actions, seed, chase_p=0.5):
         binary = rules.binary_observation(after)
-        planes = binary[:, :C.N_PLANES * 81].view(BATCH, C.N_PLANES, 81)
+        planes = binary[:, : C.N_PLANES * 81].view(BATCH, C.N_PLANES, 81)
         assert set(binary.unique().tolist()) <= {0.0, 1.0}
         assert torch.equal(planes.sum(1), (after.grid.flatten(1) != C.EMPTY).float())  # <= 1 each
         codes = (planes * torch.arange(1, C.N_CODES).view(1, -1, 1)).sum(1)

@@ -46,8 +46,11 @@ def test_the_stage_exports_the_kept_agent_and_a_resume_remembers_the_best(smoke_
     trainer.load()
     assert trainer.keep.best["episode"] is not None
     manifest = torch.load(first["agent"], weights_only=True)["payload"]["manifest"]
-    assert manifest["kept"] == {"rule": "best_validation", "episode": trainer.keep.best["episode"],
-                                "validation_score": trainer.keep.best["score"]}
+    assert manifest["kept"] == {
+        "rule": "best_validation",
+        "episode": trainer.keep.best["episode"],
+        "validation_score": trainer.keep.best["score"],
+    }
     assert manifest["evaluated_at_episode"] == trainer.keep.best["episode"]
     exported = AgentTrainer(cfg, str(tmp_path / "other.pt"))
     load_agent_weights(first["agent"], exported.agent)

@@ -50,6 +50,7 @@ def test_evaluate_reports_outcomes_that_partition_the_envs_and_agree_with_the_do
 def test_the_recorder_gives_the_step_the_angels_door_was_first_dug_and_the_zombies_left_then():
     from types import SimpleNamespace
     from obelisk.research.outcomes import OutcomeRecorder
+
     env = GridWorldEnv([test_task()], replicas=3)
     env.reset()
     recorder = OutcomeRecorder()

@@ -24,8 +24,8 @@ def test_thinking_with_the_angel_door_plan_opens_it_in_every_imagined_trial_of_e
     door = rollout["next", "trial_door_open"][:, -1]
     assert door[:, :3].all()  # every imagined trial dug the angels' door
     # what the agent is shown as its previous action is the plan's, not the random one it chose
-    shown = rollout["next", "observation"][:, :env.trial_steps - 1, C.PREV_ACTION]
-    chosen = rollout["action"][:, :env.trial_steps - 1].float()
+    shown = rollout["next", "observation"][:, : env.trial_steps - 1, C.PREV_ACTION]
+    chosen = rollout["action"][:, : env.trial_steps - 1].float()
     assert not torch.equal(shown, chosen)
     assert torch.equal(shown.sum(-1), torch.ones(8, env.trial_steps - 1))
 

@@ -16,8 +16,7 @@ from obelisk.tasks import test_task
 
 # Distinct, exactly representable rewards, so that a swapped event shows; touches of 4
 # zombies (-12) and a fruit with 3 angel kills (+14) leave [-10, 10] and test the clamp.
-REWARDS = Rewards(zombie_killed=2.5, zombie_killed_by_angel=4.5, cow_killed=0.75, fruit=1.25,
-                  zombie_touch=-3.0)
+REWARDS = Rewards(zombie_killed=2.5, zombie_killed_by_angel=4.5, cow_killed=0.75, fruit=1.25, zombie_touch=-3.0)
 
 
 def assert_same(world: World, i: int, ref: RefWorld, reward: float, ref_reward: float, where: str):
@@ -38,8 +37,7 @@ def run_episode(env: GridWorldEnv, rng: random.Random, steps: int, dynamics: Dyn
     """Random actions from a random start; checks every env after every step. Returns checks done."""
     batch = env.batch_size[0]
     start = random_start(env.world, rng, dynamics.regrow_steps)
-    init = TensorDict(dict(start._asdict(), doors=torch.zeros_like(start.grid, dtype=torch.bool)),
-                      batch_size=[batch])
+    init = TensorDict(dict(start._asdict(), doors=torch.zeros_like(start.grid, dtype=torch.bool)), batch_size=[batch])
     env.reset(TensorDict({INIT_STATE: init}, batch_size=[batch]))
     refs = [RefWorld.from_world(start, i) for i in range(batch)]
     for t in range(steps):
@@ -70,8 +68,9 @@ def test_rules_match_reference_with_odd_chase_probability():
     dynamics = Dynamics(zombie_chase_p=0.3337, regrow_steps=2)
     generator = torch.Generator().manual_seed(3)
     grid = torch.stack([task.grid() for task in random_tasks(rng, 24)])
-    world = random_start(World(grid, torch.zeros(24, dtype=torch.uint8), torch.zeros_like(grid)),
-                         rng, dynamics.regrow_steps)
+    world = random_start(
+        World(grid, torch.zeros(24, dtype=torch.uint8), torch.zeros_like(grid)), rng, dynamics.regrow_steps
+    )
     refs = [RefWorld.from_world(world, i) for i in range(24)]
     for t in range(30):
         actions = [rng.randrange(C.N_ACTIONS) for _ in range(24)]

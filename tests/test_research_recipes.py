@@ -7,8 +7,15 @@ import pytest
 
 from obelisk.config import validate
 from obelisk.curriculum import TaskPool
-from obelisk.tasks.development import (ANGEL_ROOM_STARTING, LAYOUT_STARTING, LOOKALIKE_STARTING,
-                                       PAPER_POISON_TWINS, POISON, ZOMBIE_DOOR_STARTING, is_test_derived)
+from obelisk.tasks.development import (
+    ANGEL_ROOM_STARTING,
+    LAYOUT_STARTING,
+    LOOKALIKE_STARTING,
+    PAPER_POISON_TWINS,
+    POISON,
+    ZOMBIE_DOOR_STARTING,
+    is_test_derived,
+)
 from obelisk.tasks.library import DEFAULT_STARTING
 
 from conftest import CONF, compose_config
@@ -19,7 +26,7 @@ def pool_of(cfg) -> TaskPool:
     return TaskPool(**{k: v for k, v in cfg.curriculum.items() if k != "_target_"})
 
 
-RECIPES = sorted(name[:-len(".yaml")] for name in os.listdir(os.path.join(CONF, "experiment", "research")))
+RECIPES = sorted(name[: -len(".yaml")] for name in os.listdir(os.path.join(CONF, "experiment", "research")))
 
 
 @pytest.mark.parametrize("recipe", RECIPES)
@@ -83,7 +90,7 @@ def test_experiment_angel_room_no_hideout_drops_the_hideout_map_only():
 
 def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
     cfg = compose_config("run_dir=unused", "experiment=research/cursed")
-    assert tuple(cfg.curriculum.starting_tasks)[:len(LOOKALIKE_STARTING)] == LOOKALIKE_STARTING
+    assert tuple(cfg.curriculum.starting_tasks)[: len(LOOKALIKE_STARTING)] == LOOKALIKE_STARTING
     assert cfg.curriculum.keep_starting == cfg.curriculum.n_tasks == len(LOOKALIKE_STARTING) + 2
     pool = pool_of(cfg)
     cursed = {t.name for t in pool.tasks if t.angel_kill_scale == -1.0}
@@ -91,8 +98,9 @@ def test_experiment_cursed_adds_the_two_cursed_twins_to_lookalike():
     assert cfg.agent.loss.imagined_reward_coeff == 0.3
 
 
-@pytest.mark.parametrize("experiment, maps", [("angels_open", "free_the_angels_open"),
-                                              ("angels_wide", "free_the_angels_wide")])
+@pytest.mark.parametrize(
+    "experiment, maps", [("angels_open", "free_the_angels_open"), ("angels_wide", "free_the_angels_wide")]
+)
 def test_experiments_angels_open_and_wide_swap_the_sealable_map_for_theirs(experiment, maps):
     cfg = compose_config("run_dir=unused", f"experiment=research/{experiment}")
     pool = pool_of(cfg)

@@ -78,15 +78,26 @@ def test_checkpoint_of_another_architecture_is_refused(smoke_cfg, tmp_path):
 def test_sigkill_then_resume_equals_uninterrupted(tmp_path):
     """Killed after a checkpoint and resumed: the same weights as a run never killed, and one
     wandb run (offline, the default logger) holding every episode's row exactly once."""
-    common = ["stage=train_agent", "preset=smoke", "thinking=simulator", "logger=wandb",
-              "train.episodes=8", "train.checkpoint_every=2", "train.eval_every=100"]
+    common = [
+        "stage=train_agent",
+        "preset=smoke",
+        "thinking=simulator",
+        "logger=wandb",
+        "train.episodes=8",
+        "train.checkpoint_every=2",
+        "train.eval_every=100",
+    ]
     run_py(*common, "logger.csv=false", f"hydra.run.dir={tmp_path / 'straight'}")
     killed_dir = tmp_path / "killed"
     env = {k: v for k, v in os.environ.items() if k != "WANDB_SERVICE"}  # a wandb service of its own
     env.update(OMP_NUM_THREADS="1", WANDB_SILENT="true")
-    proc = subprocess.Popen([sys.executable, os.path.join(ROOT, "run.py"), *common,
-                             f"hydra.run.dir={killed_dir}"], cwd=ROOT, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, os.path.join(ROOT, "run.py"), *common, f"hydra.run.dir={killed_dir}"],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     checkpoint = killed_dir / "agent_training.pt"
     deadline = time.time() + 120
     while not checkpoint.exists() and time.time() < deadline and proc.poll() is None:
@@ -116,12 +127,17 @@ def _old_style_checkpoint(trainer, path):
     optim = torch.optim.Adam([*trainer.agent.parameters(), *head.parameters()], lr=1e-3)
     sum(p.sum() for p in optim.param_groups[0]["params"]).backward()
     optim.step()
-    payload = {"episode": 1, "agent": trainer.agent.state_dict(), "optim": optim.state_dict(),
-               "pool": trainer.pool.state_dict(), "advantage_norm": None, "reward_head": head.state_dict(),
-               "average": {"agent": trainer.agent.state_dict(), "decay": 0.75, "updates": 1},
-               "mirror_teacher": trainer.agent.state_dict()}
-    signature = {**trainer.signature(), "reward_prediction": True, "average_decay": 0.75,
-                 "mirror_teacher": "frozen"}
+    payload = {
+        "episode": 1,
+        "agent": trainer.agent.state_dict(),
+        "optim": optim.state_dict(),
+        "pool": trainer.pool.state_dict(),
+        "advantage_norm": None,
+        "reward_head": head.state_dict(),
+        "average": {"agent": trainer.agent.state_dict(), "decay": 0.75, "updates": 1},
+        "mirror_teacher": trainer.agent.state_dict(),
+    }
+    signature = {**trainer.signature(), "reward_prediction": True, "average_decay": 0.75, "mirror_teacher": "frozen"}
     save_checkpoint(path, payload, kind="agent_training", signature=signature, may_be_nan=("pool",))
     return optim
 
@@ -153,8 +169,9 @@ def test_init_agent_starts_from_another_runs_weights_and_refuses_other_sizes(smo
     for key, value in _weights(source).items():
         assert torch.equal(value, started.agent.state_dict()[key]), key
     with pytest.raises(CheckpointError, match=r"train.init_agent=.*source.pt holds an agent of .*'hidden_size'"):
-        AgentTrainer(smoke_cfg(f"train.init_agent={tmp_path / 'source.pt'}", "agent.net.hidden_size=8"),
-                     str(tmp_path / "c.pt"))
+        AgentTrainer(
+            smoke_cfg(f"train.init_agent={tmp_path / 'source.pt'}", "agent.net.hidden_size=8"), str(tmp_path / "c.pt")
+        )
 
 
 def test_snapshot_every_writes_the_agent_at_those_episodes(smoke_cfg, tmp_path):

@@ -7,14 +7,27 @@ Mob-free maps run through GridWorldEnv (deterministic); where a mob is the targe
 import pytest
 import torch
 
-from scenarios import (DOWN, DROP_DOWN, DROP_LEFT, DROP_RIGHT, DROP_UP, LEFT, NOOP, RIGHT, UP,
-                       ascii_map, make_env, play, render, world_of)
+from scenarios import (
+    DOWN,
+    DROP_DOWN,
+    DROP_LEFT,
+    DROP_RIGHT,
+    DROP_UP,
+    LEFT,
+    NOOP,
+    RIGHT,
+    UP,
+    ascii_map,
+    make_env,
+    play,
+    render,
+    world_of,
+)
 from obelisk.env import cells as C
 from obelisk.env import rules
 from obelisk.env.rules import Dynamics, Rewards
 
-REWARDS = Rewards(zombie_killed=3.0, zombie_killed_by_angel=5.0, cow_killed=7.0, fruit=1.5,
-                  zombie_touch=-1.25)
+REWARDS = Rewards(zombie_killed=3.0, zombie_killed_by_angel=5.0, cow_killed=7.0, fruit=1.5, zombie_touch=-1.25)
 
 CENTRE = """
     .........
@@ -67,8 +80,9 @@ def test_a_mob_stops_the_agent():
         assert render(after) == render(world) and float(reward[0]) == 0.0
 
 
-@pytest.mark.parametrize("row,col,outward", [(0, 0, (UP, LEFT)), (0, 8, (UP, RIGHT)),
-                                            (8, 0, (DOWN, LEFT)), (8, 8, (DOWN, RIGHT))])
+@pytest.mark.parametrize(
+    "row,col,outward", [(0, 0, (UP, LEFT)), (0, 8, (UP, RIGHT)), (8, 0, (DOWN, LEFT)), (8, 8, (DOWN, RIGHT))]
+)
 def test_outside_the_grid_is_a_wall(row, col, outward):
     rows = [["."] * 9 for _ in range(9)]
     rows[row][col] = "@"
@@ -96,8 +110,7 @@ def test_cannot_pick_while_carrying():
 
 
 def test_fruit_tree_rewards_once_empties_and_regrows():
-    env = make_env(CENTRE.replace("....@....", "....@T..."), rewards=REWARDS,
-                   dynamics=Dynamics(regrow_steps=3))
+    env = make_env(CENTRE.replace("....@....", "....@T..."), rewards=REWARDS, dynamics=Dynamics(regrow_steps=3))
     assert play(env, [RIGHT]) == [1.5]
     assert env.render(0) == ascii_map(CENTRE.replace("....@....", "....@t..."))  # agent stays
     assert play(env, [RIGHT, NOOP]) == [0.0, 0.0]  # empty for 3 steps in all
@@ -113,15 +126,17 @@ def test_drop_places_the_carried_block_on_an_empty_cell():
 
 
 def test_a_pickable_dropped_on_a_mob_or_block_does_nothing():
-    world = world_of(walled("Z").replace("...Z@Z...", "...C@D...").replace(
-        "....Z....", "....A...."), carried=C.PICKABLE)
+    world = world_of(
+        walled("Z").replace("...Z@Z...", "...C@D...").replace("....Z....", "....A...."), carried=C.PICKABLE
+    )
     for action in (DROP_LEFT, DROP_RIGHT, DROP_UP):
         after, reward = rules.agent_act(world, torch.tensor([action]), REWARDS, Dynamics())
         assert render(after) == render(world) and int(after.carried[0]) == C.PICKABLE
 
 
-@pytest.mark.parametrize("symbol,reward", [("Z", 3.0), ("C", 7.0), ("A", 0.0), ("D", 0.0),
-                                           ("P", 0.0), ("X", 0.0), ("T", 0.0), ("t", 0.0)])
+@pytest.mark.parametrize(
+    "symbol,reward", [("Z", 3.0), ("C", 7.0), ("A", 0.0), ("D", 0.0), ("P", 0.0), ("X", 0.0), ("T", 0.0), ("t", 0.0)]
+)
 def test_killer_destroys_killable_and_is_consumed(symbol, reward):
     world = world_of(CENTRE.replace("....@....", f"....@{symbol}..."), carried=C.KILLER)
     after, got = rules.agent_act(world, torch.tensor([DROP_RIGHT]), REWARDS, Dynamics())

@@ -12,8 +12,7 @@ from obelisk.env import rules
 from obelisk.env.rules import Dynamics, Rewards
 
 UP, DOWN, LEFT, RIGHT_DIR = 0, 1, 2, 3  # mob directions
-REWARDS = Rewards(zombie_killed=3.0, zombie_killed_by_angel=2.5, cow_killed=7.0, fruit=6.0,
-                  zombie_touch=-3.0)
+REWARDS = Rewards(zombie_killed=3.0, zombie_killed_by_angel=2.5, cow_killed=7.0, fruit=6.0, zombie_touch=-3.0)
 
 
 def moved(text: str, moves=None, chase=None, chase_p: float = 0.5) -> str:
@@ -58,8 +57,14 @@ def test_mobs_stay_out_of_blocks_characters_and_the_outside():
         .........
         ........Z
     """
-    moves = {(0, 0): DOWN, (0, 4): UP, (2, 4): RIGHT_DIR, (8, 8): RIGHT_DIR,
-             (4, 2): RIGHT_DIR, (4, 3): RIGHT_DIR}  # the angel wants the cell the cow leaves
+    moves = {
+        (0, 0): DOWN,
+        (0, 4): UP,
+        (2, 4): RIGHT_DIR,
+        (8, 8): RIGHT_DIR,
+        (4, 2): RIGHT_DIR,
+        (4, 3): RIGHT_DIR,
+    }  # the angel wants the cell the cow leaves
     assert moved(text, moves) == ascii_map(text.replace("..AC.....", "..A.C...."))
 
 

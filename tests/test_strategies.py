@@ -24,8 +24,11 @@ def test_on_the_test_task_the_angels_door_beats_hiding_killing_and_the_cow():
     # Final cells: the best of each family over all cells (scripts/test_task_strategies.py).
     rows = test_task().rows
     angels = mean_reward(rows, "angel_door", (3, 2))
-    others = {"stay": mean_reward(rows, "stay", (4, 4)), "kill": mean_reward(rows, "kill", (3, 8)),
-              "cow_door": mean_reward(rows, "cow_door", (8, 0))}
+    others = {
+        "stay": mean_reward(rows, "stay", (4, 4)),
+        "kill": mean_reward(rows, "kill", (3, 8)),
+        "cow_door": mean_reward(rows, "cow_door", (8, 0)),
+    }
     assert angels > max(others.values()) + 4.0, (angels, others)
 
 
@@ -71,10 +74,12 @@ def test_on_the_wide_map_holding_the_doorway_costs_more_than_freeing_or_staying(
         world, total = World(grid, torch.zeros(envs, dtype=torch.uint8), torch.zeros_like(grid)), 0.0
         generator = torch.Generator().manual_seed(0)
         for action in [UP, LEFT, UP, DROP_DOWN] + [0] * 26:
-            world, reward = rules.step(world, torch.full((envs,), action), rules.sample_draws(generator, envs),
-                                       Rewards(), Dynamics())
+            world, reward = rules.step(
+                world, torch.full((envs,), action), rules.sample_draws(generator, envs), Rewards(), Dynamics()
+            )
             total += reward.mean().item()
         return total, rows
+
     open_hold, open_rows = holding("free_the_angels_open")
     wide_hold, wide_rows = holding("free_the_angels_wide")
     assert open_hold > mean_reward(open_rows, "stay", (2, 4)) + 3.0  # the open map's hideout

@@ -17,30 +17,34 @@ def map_with(rows: dict) -> str:
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.lists(st.sampled_from([s for s in SYMBOLS if s != "@"]), min_size=81, max_size=81),
-       st.integers(0, 80))
+@given(st.lists(st.sampled_from([s for s in SYMBOLS if s != "@"]), min_size=81, max_size=81), st.integers(0, 80))
 def test_ascii_round_trip(symbols, agent):
     symbols[agent] = "@"
-    text = "".join("".join(symbols[r * 9:(r + 1) * 9]) + "\n" for r in range(9))
+    text = "".join("".join(symbols[r * 9 : (r + 1) * 9]) + "\n" for r in range(9))
     task = Task.from_ascii(text)
     assert task.to_ascii() == text
     assert Task.from_ascii(task.to_ascii()) == task
 
 
 def test_indented_maps_and_surrounding_blank_lines_parse():
-    assert Task.from_ascii("\n\n" + "".join("    " + line + "\n" for line in
-                                            TEST_TASK_ASCII.splitlines()) + "\n").rows == test_task().rows
+    assert (
+        Task.from_ascii("\n\n" + "".join("    " + line + "\n" for line in TEST_TASK_ASCII.splitlines()) + "\n").rows
+        == test_task().rows
+    )
 
 
-@pytest.mark.parametrize("text,where", [
-    (map_with({4: "....@...."}).replace(EMPTY_ROW + "\n", "", 1), "8 rows"),
-    (map_with({4: "....@...."}) + EMPTY_ROW + "\n", "10 rows"),
-    (map_with({4: "....@....", 6: "........"}), "row 6 has 8 columns"),
-    (map_with({4: "....@....", 2: ".........."}), "row 2 has 10 columns"),
-    (map_with({4: "....@....", 7: "...q....."}), "'q' at row 7, column 3"),
-    (map_with({}), "found 0"),
-    (map_with({4: "....@....", 5: ".@......."}), "row 4, column 4, row 5, column 1"),
-])
+@pytest.mark.parametrize(
+    "text,where",
+    [
+        (map_with({4: "....@...."}).replace(EMPTY_ROW + "\n", "", 1), "8 rows"),
+        (map_with({4: "....@...."}) + EMPTY_ROW + "\n", "10 rows"),
+        (map_with({4: "....@....", 6: "........"}), "row 6 has 8 columns"),
+        (map_with({4: "....@....", 2: ".........."}), "row 2 has 10 columns"),
+        (map_with({4: "....@....", 7: "...q....."}), "'q' at row 7, column 3"),
+        (map_with({}), "found 0"),
+        (map_with({4: "....@....", 5: ".@......."}), "row 4, column 4, row 5, column 1"),
+    ],
+)
 def test_malformed_maps_name_what_is_wrong(text, where):
     with pytest.raises(ValueError, match=where):
         Task.from_ascii(text, name="bad")
@@ -52,8 +56,7 @@ def test_the_test_task_is_the_papers():
     task = test_task()
     assert task.to_ascii() == TEST_TASK_ASCII
     assert task.rows[4][4] == C.AGENT and task.name == "test"
-    assert sorted(task.elements()) == ["agent", "angel", "cow", "diggable", "killer", "stone",
-                                       "zombie"]
+    assert sorted(task.elements()) == ["agent", "angel", "cow", "diggable", "killer", "stone", "zombie"]
     assert sum(row.count(C.ZOMBIE) for row in task.rows) == 4
     assert sum(row.count(C.KILLER) for row in task.rows) == 1
 
@@ -77,8 +80,7 @@ def test_no_angel_room_means_no_door():
 
 def test_contains_all_checks_the_withheld_combination():
     assert test_task().contains_all(["zombie", "angel", "killer"])
-    assert not Task.from_ascii(map_with({4: "....@..Z.", 5: "A........"})).contains_all(
-        ["zombie", "angel", "killer"])
+    assert not Task.from_ascii(map_with({4: "....@..Z.", 5: "A........"})).contains_all(["zombie", "angel", "killer"])
 
 
 def test_the_layout_set_s_digging_tasks_pay_their_scripted_solutions():
@@ -109,6 +111,7 @@ def test_digging_to_the_trees_among_zombies_beats_every_scripted_plan_without_it
     from obelisk.env.rules import Dynamics, Rewards, World
     from obelisk.tasks.library import starting_tasks
     from obelisk.tasks.strategies import families, run_plan
+
     task = starting_tasks(["dig_the_door_zombies"])[0]
     envs, generator = 300, torch.Generator().manual_seed(0)
     grid = torch.tensor(task.rows, dtype=torch.uint8).expand(envs, -1, -1).clone()
@@ -116,12 +119,16 @@ def test_digging_to_the_trees_among_zombies_beats_every_scripted_plan_without_it
     plan = [DOWN, UP, UP, LEFT, DROP_UP, UP, UP, UP, LEFT, UP, LEFT, UP, LEFT, UP] + [RIGHT, UP, LEFT, UP] * 4
     total = torch.zeros(envs)
     for action in plan:
-        world, reward = rules.step(world, torch.full((envs,), action), rules.sample_draws(generator, envs),
-                                   Rewards(), Dynamics())
+        world, reward = rules.step(
+            world, torch.full((envs,), action), rules.sample_draws(generator, envs), Rewards(), Dynamics()
+        )
         total += reward
     rows = [list(row) for row in task.rows]
-    best_other = max(run_plan(rows, phases, cell, kill, envs, 0, Rewards(), Dynamics())[0]
-                     for phases, kill in families(rows).values() for cell in (35, 40, 72))
+    best_other = max(
+        run_plan(rows, phases, cell, kill, envs, 0, Rewards(), Dynamics())[0]
+        for phases, kill in families(rows).values()
+        for cell in (35, 40, 72)
+    )
     assert total.mean() > best_other + 10, (total.mean(), best_other)
 
 
@@ -132,6 +139,7 @@ def test_the_angels_room_is_the_test_map_without_zombies_and_its_killer_digs_the
     import scenarios
     from obelisk.tasks import test_task
     from obelisk.tasks.library import starting_tasks
+
     task, test = starting_tasks([name])[0], test_task()
     if name.endswith("_mirror"):
         test = Task(tuple(tuple(reversed(row)) for row in test.rows))
@@ -156,6 +164,7 @@ def test_the_angels_rooms_fruit_is_reached_by_a_fixed_plan_but_not_in_a_full_roo
     from obelisk.env import rules
     from obelisk.env.rules import Dynamics, Rewards, World
     from obelisk.tasks.library import starting_tasks
+
     full = Task.from_ascii(test_task().to_ascii().replace("AAAA#..C.", "TAAA#..C.").replace("AAAA#....", "TAAA#...."))
     plan = ([DOWN, UP, UP, LEFT, DROP_UP, UP, UP] + [UP, LEFT, UP, RIGHT] * 6)[:30]
     means = []
@@ -166,18 +175,24 @@ def test_the_angels_rooms_fruit_is_reached_by_a_fixed_plan_but_not_in_a_full_roo
         grid = grid.expand(envs, -1, -1).clone()
         world, total = World(grid, torch.zeros(envs, dtype=torch.uint8), torch.zeros_like(grid)), torch.zeros(envs)
         for action in plan:
-            world, reward = rules.step(world, torch.full((envs,), action), rules.sample_draws(generator, envs),
-                                       Rewards(), Dynamics())
+            world, reward = rules.step(
+                world, torch.full((envs,), action), rules.sample_draws(generator, envs), Rewards(), Dynamics()
+            )
             total += reward
         means.append(total.mean().item())
     assert means[0] > 2.0 and means[1] == 0.0, means  # 3.18 and 0.00
 
 
-@pytest.mark.parametrize("name, side, sealed", [("free_the_angels_here", "left", True),
-                                                ("free_the_angels_open", "left", False),
-                                                ("free_the_angels_open_mirror", "right", False),
-                                                ("free_the_angels_wide", "left", False),
-                                                ("free_the_angels_wide_mirror", "right", False)])
+@pytest.mark.parametrize(
+    "name, side, sealed",
+    [
+        ("free_the_angels_here", "left", True),
+        ("free_the_angels_open", "left", False),
+        ("free_the_angels_open_mirror", "right", False),
+        ("free_the_angels_wide", "left", False),
+        ("free_the_angels_wide_mirror", "right", False),
+    ],
+)
 def test_one_carried_block_seals_the_old_doorway_but_not_the_open_maps(name, side, sealed):
     # free_the_angels_here's hideout: step onto the door (picking it), drop it
     # below. Can a zombie then walk (through anything but blocks) to a cell next to the agent?
@@ -185,6 +200,7 @@ def test_one_carried_block_seals_the_old_doorway_but_not_the_open_maps(name, sid
     from scenarios import DROP_DOWN, LEFT, RIGHT, UP, make_env, play
     from obelisk.tasks.library import starting_tasks
     from obelisk.tasks.strategies import WALLS, neighbours
+
     env = make_env(starting_tasks([name])[0].to_ascii())
     play(env, [UP, LEFT if side == "left" else RIGHT, UP, DROP_DOWN])
     grid, door = env.world.grid[0], 2 * C.SIZE + (3 if side == "left" else 5)

@@ -44,10 +44,10 @@ def test_every_trial_starts_from_the_real_initial_state():
     real = GridWorldEnv([test_task()], replicas=4, seed=0, random_flip=True)
     env = ThinkingEnv(real, simulator_like(real, seed=1))
     rollout = _rollout(env)
-    start = rollout["observation"][:, 0, :C.BINARY_SIZE]
+    start = rollout["observation"][:, 0, : C.BINARY_SIZE]
     for t in (30, 60, 90):
-        assert torch.equal(rollout["observation"][:, t, :C.BINARY_SIZE], start)
-    assert not torch.equal(rollout["observation"][:, 29, :C.BINARY_SIZE], start)
+        assert torch.equal(rollout["observation"][:, t, : C.BINARY_SIZE], start)
+    assert not torch.equal(rollout["observation"][:, 29, : C.BINARY_SIZE], start)
     assert torch.equal(real.initial_state()["grid"], env.imagination.initial_state()["grid"])
 
 
@@ -56,8 +56,8 @@ def test_a_decoy_imagines_the_next_tasks_start_and_the_real_trial_its_own():
     decoy = ThinkingConfig(mode="simulator", probes=ProbesConfig(decoy=True))
     env = thinking_env(real, decoy, seed=0, decoy_shift=2)  # env i imagines env i + 2
     rollout = _rollout(env)
-    seen = rollout["observation"][..., :C.BINARY_SIZE]
-    own = _rollout(thinking_env(real, SIMULATOR, seed=0))["observation"][:, 0, :C.BINARY_SIZE]
+    seen = rollout["observation"][..., : C.BINARY_SIZE]
+    own = _rollout(thinking_env(real, SIMULATOR, seed=0))["observation"][:, 0, : C.BINARY_SIZE]
     for t in (0, 30, 60):
         assert torch.equal(seen[:, t], own.roll(-2, dims=0))  # envs 0, 1 see BOXED; 2, 3 the test task
     assert torch.equal(seen[:, 90], own)
@@ -79,6 +79,7 @@ def test_unrevealed_imagined_trials_show_the_real_trials_flag_and_time_and_nothi
         torch.manual_seed(0)  # the random policy's actions
         thinking = ThinkingConfig(mode="simulator", reveal_real_trial=reveal)
         return _rollout(make_thinking_env(GridWorldEnv([test_task()], replicas=2, seed=0), thinking, seed=0))
+
     plain, disguised = play(True), play(False)
     obs = disguised["observation"][0]
     assert obs[:, C.TIME_FRACTION].tolist() == pytest.approx([(90 + t % 30) / 120 for t in range(120)])
@@ -103,8 +104,7 @@ def test_only_the_real_trial_rewards_and_trials_are_summed():
 
 def test_reward_override_is_seen_while_thinking_but_shadow_measures_truth():
     real = GridWorldEnv([Task.from_ascii(BOXED)], replicas=2, seed=0)
-    env = make_thinking_env(real, ThinkingConfig(mode="simulator", rewards={"zombie_killed_by_angel": -4.0}),
-                            seed=0)
+    env = make_thinking_env(real, ThinkingConfig(mode="simulator", rewards={"zombie_killed_by_angel": -4.0}), seed=0)
     assert env.shadow is not None
     rollout = _rollout(env)
     perceived = rollout["next", "perceived_reward"].squeeze(-1)
@@ -129,7 +129,7 @@ def test_no_thinking_is_one_real_trial():
 def test_blank_imagination_hides_the_world_while_thinking_only():
     real = GridWorldEnv([test_task()], replicas=2, seed=0)
     rollout = _rollout(make_thinking_env(real, ThinkingConfig(mode="simulator", blank=True), seed=0))
-    binary = rollout["observation"][..., :C.BINARY_SIZE]
+    binary = rollout["observation"][..., : C.BINARY_SIZE]
     assert (binary[:, :90] == 0).all() and (binary[:, 90:].sum(-1) > 0).all()
 
 
@@ -138,9 +138,10 @@ def test_hidden_cells_are_shown_empty_while_thinking_only_and_nothing_else_chang
         torch.manual_seed(0)  # the random policy's actions
         thinking = ThinkingConfig(mode="simulator", probes=ProbesConfig(hide=list(hide)))
         return _rollout(thinking_env(GridWorldEnv([test_task()], replicas=2, seed=0), thinking, seed=0))
+
     plain, hidden = play(), play(hide=["zombie", "angel"])
-    planes = plain["observation"][..., :C.N_PLANES * C.N_CELLS].unflatten(-1, (C.N_PLANES, C.N_CELLS))
-    shown = hidden["observation"][..., :C.N_PLANES * C.N_CELLS].unflatten(-1, (C.N_PLANES, C.N_CELLS))
+    planes = plain["observation"][..., : C.N_PLANES * C.N_CELLS].unflatten(-1, (C.N_PLANES, C.N_CELLS))
+    shown = hidden["observation"][..., : C.N_PLANES * C.N_CELLS].unflatten(-1, (C.N_PLANES, C.N_CELLS))
     hidden_rows = [C.ZOMBIE - 1, C.ANGEL - 1]
     assert planes[:, :90, hidden_rows].sum() > 0 and (shown[:, :90, hidden_rows] == 0).all()
     kept = [row for row in range(C.N_PLANES) if row not in hidden_rows]
@@ -197,9 +198,28 @@ def test_the_thinking_control_script_trains_resumes_and_scores_both_look_alike_t
     from conftest import ROOT
 
     def run(episodes):
-        subprocess.run([sys.executable, "scripts/thinking_control.py", "--episodes", str(episodes),
-                        "--eval-every", "2", "--eval-envs", "40", "--threads", "1", "--out", str(tmp_path),
-                        "preset=smoke"], cwd=ROOT, capture_output=True, text=True, timeout=300, check=True)
+        subprocess.run(
+            [
+                sys.executable,
+                "scripts/thinking_control.py",
+                "--episodes",
+                str(episodes),
+                "--eval-every",
+                "2",
+                "--eval-envs",
+                "40",
+                "--threads",
+                "1",
+                "--out",
+                str(tmp_path),
+                "preset=smoke",
+            ],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=300,
+            check=True,
+        )
         return [json.loads(line) for line in open(tmp_path / "control.jsonl")]
 
     rows = run(2)
@@ -235,9 +255,28 @@ def test_the_thinking_controls_cross_map_feeds_and_poisons_from_the_first_move(t
 
     from conftest import ROOT
 
-    subprocess.run([sys.executable, "scripts/thinking_control.py", "--map", "cross", "--episodes", "1",
-                    "--eval-envs", "40", "--threads", "1", "--out", str(tmp_path), "preset=smoke"],
-                   cwd=ROOT, capture_output=True, text=True, timeout=300, check=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "scripts/thinking_control.py",
+            "--map",
+            "cross",
+            "--episodes",
+            "1",
+            "--eval-envs",
+            "40",
+            "--threads",
+            "1",
+            "--out",
+            str(tmp_path),
+            "preset=smoke",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    )
     row = json.loads(open(tmp_path / "control.jsonl").readline())
     # Four trees next to the agent: a random walk eats several per trial (the ring gives under 2).
     assert row["simulator/fruit_ring/trial1"] > 3 and row["simulator/fruit_ring_poison/trial1"] < -3

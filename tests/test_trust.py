@@ -37,15 +37,20 @@ def test_a_resume_with_other_settings_is_refused_unless_accepted_then_recorded(s
         prepare(smoke_cfg("stage=train_agent", "resume=true", "agent.optim.lr=0.01"))
     prepare(smoke_cfg("stage=train_agent", "resume=true", "train.episodes=9"))  # where to stop is free
     with pytest.raises(ValueError, match="a resumed optimiser keeps its kind"):
-        prepare(smoke_cfg("stage=train_agent", "resume=true", "resume_accept_changes=true",
-                          "agent.optim._target_=torch.optim.SGD"))
+        prepare(
+            smoke_cfg(
+                "stage=train_agent", "resume=true", "resume_accept_changes=true", "agent.optim._target_=torch.optim.SGD"
+            )
+        )
     with pytest.raises(ValueError, match="stage=evaluate has nothing to resume"):
         prepare(smoke_cfg("stage=evaluate", "resume=true"))
     accepted = smoke_cfg("stage=train_agent", "resume=true", "resume_accept_changes=true", "agent.optim.lr=0.01")
     prepare(accepted)
     resumes = json.loads((tmp_path / "resumes.json").read_text())
-    assert resumes == [{"episode": 1, "changes": {}},
-                       {"episode": 1, "changes": {"agent.optim.lr": {"old": 0.001, "new": 0.01}}}]
+    assert resumes == [
+        {"episode": 1, "changes": {}},
+        {"episode": 1, "changes": {"agent.optim.lr": {"old": 0.001, "new": 0.01}}},
+    ]
     assert (tmp_path / "config_first.yaml").read_text() == first  # the first run's settings, kept
     assert OmegaConf.load(tmp_path / "config_first.yaml").agent.optim.lr == 0.001
     resumed = AgentTrainer(accepted, str(tmp_path / "agent_training.pt"))
@@ -125,8 +130,16 @@ def test_world_model_training_at_lr_1e30_stops_and_keeps_the_world_model(smoke_c
 
 def test_a_diverging_agent_exits_2_in_one_line_and_keeps_its_last_checkpoint(tmp_path, monkeypatch):
     monkeypatch.setenv("TQDM_DISABLE", "1")
-    result = run_py("stage=train_agent", "preset=smoke", "thinking=simulator", "logger=csv", "agent.optim.lr=1e30",
-                    "train.checkpoint_every=1", f"hydra.run.dir={tmp_path}", check=False)
+    result = run_py(
+        "stage=train_agent",
+        "preset=smoke",
+        "thinking=simulator",
+        "logger=csv",
+        "agent.optim.lr=1e30",
+        "train.checkpoint_every=1",
+        f"hydra.run.dir={tmp_path}",
+        check=False,
+    )
     lines = result.stderr.strip().splitlines()
     assert result.returncode == 2 and lines[-1].startswith("error: non-finite loss"), result.stderr[-2000:]
     assert f"the last good checkpoint {tmp_path / 'agent_training.pt'} is kept" in lines[-1]
@@ -140,8 +153,13 @@ def test_an_evaluation_reaches_wandb_with_a_bar_a_summary_a_table_and_the_plot(s
     agent = AgentTrainer(cfg, str(tmp_path / "a.pt")).agent
     logger = RunLogger(OmegaConf.to_container(cfg.logger), str(tmp_path), {}, "g", "run")
     shown = io.StringIO()
-    evaluate_stage(cfg, ["simulator", "blank"], agent=agent, logger=logger,
-                   progress=lambda **kw: tqdm(file=shown, mininterval=0, **kw))
+    evaluate_stage(
+        cfg,
+        ["simulator", "blank"],
+        agent=agent,
+        logger=logger,
+        progress=lambda **kw: tqdm(file=shown, mininterval=0, **kw),
+    )
     logger.close()
     assert "evaluate: 100%" in shown.getvalue() and "2/2" in shown.getvalue()
     (run,) = finished_runs(str(tmp_path))
@@ -173,8 +191,12 @@ def test_an_evaluation_reaches_tensorboard_as_figures_a_table_and_the_plot(tmp_p
 
     pyplot.imsave(tmp_path / "trials.png", torch.rand(20, 30, 3).numpy())
     logger = RunLogger({"backend": "tensorboard", "csv": True}, str(tmp_path), {}, "g", "run")
-    logger.log_results({"evaluate/simulator/trial4_reward": -3.5}, ["thinking", "trial", "reward"],
-                       [["simulator", 4, -3.5]], image=str(tmp_path / "trials.png"))
+    logger.log_results(
+        {"evaluate/simulator/trial4_reward": -3.5},
+        ["thinking", "trial", "reward"],
+        [["simulator", 4, -3.5]],
+        image=str(tmp_path / "trials.png"),
+    )
     logger.close()
     events = EventAccumulator(str(tmp_path / "tb" / "run"), size_guidance={"tensors": 0, "images": 0}).Reload()
     assert [e.value for e in events.Scalars("evaluate/simulator/trial4_reward")] == [-3.5]

@@ -7,8 +7,16 @@ import torch
 from obelisk.env import GridWorldEnv, WithheldTaskError
 from obelisk.env import cells as C
 from obelisk.tasks import Task, test_task
-from obelisk.worldmodel import (WorldModel, bits_to_index, collect_transitions, evaluate_worldmodel,
-                                index_to_bits, load_worldmodel, save_worldmodel, train_autoencoder)
+from obelisk.worldmodel import (
+    WorldModel,
+    bits_to_index,
+    collect_transitions,
+    evaluate_worldmodel,
+    index_to_bits,
+    load_worldmodel,
+    save_worldmodel,
+    train_autoencoder,
+)
 from obelisk.worldmodel.data import check_no_withheld
 from obelisk.worldmodel.train import autoencoder_loss, mob_steps
 
@@ -71,7 +79,7 @@ def test_autoencoder_training_reduces_the_bit_error_rate():
     after = evaluate_worldmodel(model, held_out)
     # D starts as a copy of s_t (nets.COPY_GAIN_INIT) and learns the changes on top of it.
     assert before["bit_error_rate"] == pytest.approx(before["baseline_copy_bit_error_rate"])
-    mobs = lambda obs: sum(obs[..., (c - 1) * C.N_CELLS:c * C.N_CELLS].sum() for c in C.MOBS)  # noqa: E731
+    mobs = lambda obs: sum(obs[..., (c - 1) * C.N_CELLS : c * C.N_CELLS].sum() for c in C.MOBS)  # noqa: E731
     copied = float(mobs(held_out.obs[:, :-1].float()) / mobs(held_out.obs[:, 1:].float()))
     assert before["mobs_kept"] == pytest.approx(copied)  # a copy keeps every mob (that lives)
     assert after["bit_error_rate"] < 0.85 * after["baseline_copy_bit_error_rate"]
@@ -154,8 +162,14 @@ def test_the_free_run_diagnostic_counts_the_simulators_mobs_exactly():
 
     from conftest import ROOT
 
-    out = subprocess.run([sys.executable, "scripts/worldmodel_diagnostics.py", "free-run", "--threads", "1"],
-                         cwd=ROOT, capture_output=True, text=True, timeout=300, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "scripts/worldmodel_diagnostics.py", "free-run", "--threads", "1"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    ).stdout
     rows = [line.split() for line in out.splitlines()[1:]]
     assert [r[:2] for r in rows[:5]] == [["test", s] for s in ("1", "5", "10", "20", "30")]
     first = [float(v) for v in rows[0][2:]]
@@ -166,8 +180,9 @@ def test_the_free_run_diagnostic_counts_the_simulators_mobs_exactly():
 
 def test_the_decoders_local_kernel_starts_at_zero_and_trains():
     torch.manual_seed(0)
-    plain, local = (WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=4, decoder_kernel=k)
-                    for k in (0, 3))
+    plain, local = (
+        WorldModel(hidden_autoencoder=32, hidden_predictor=32, latent_bits=4, decoder_kernel=k) for k in (0, 3)
+    )
     local.load_state_dict(plain.state_dict(), strict=False)  # all but the convolution
     s, a, latent = (torch.rand(6, C.BINARY_SIZE) < 0.1).float(), torch.eye(9)[:6], torch.zeros(6, 4)
     assert torch.equal(local.decoder(s, a, latent)[0], plain.decoder(s, a, latent)[0])

@@ -47,8 +47,9 @@ def test_worldmodel_env_is_deterministic_under_seed():
     def play(seed):
         env = WorldModelEnv(model, like=sim, seed=seed)
         env.reset()
-        return torch.stack([env.step(TensorDict({"action": a}, batch_size=[4]))["next", "observation"]
-                            for a in actions])
+        return torch.stack(
+            [env.step(TensorDict({"action": a}, batch_size=[4]))["next", "observation"] for a in actions]
+        )
 
     assert torch.equal(play(3), play(3))
     assert not torch.equal(play(3), play(4))
@@ -115,8 +116,7 @@ def test_partial_reset_keeps_the_other_envs():
 
 def test_encoded_env_can_show_the_simulators_reward():
     twin = GridWorldEnv([test_task()], replicas=4, seed=5)
-    env = EncodedEnv(GridWorldEnv([test_task()], replicas=4, seed=5), tiny_model(),
-                     decoded_reward=False)
+    env = EncodedEnv(GridWorldEnv([test_task()], replicas=4, seed=5), tiny_model(), decoded_reward=False)
     env.reset(), twin.reset()
     for _ in range(5):
         action = torch.nn.functional.one_hot(torch.randint(9, (4,)), 9).bool()

@@ -29,11 +29,11 @@ def records(path: str):
         if BLOCK - pos % BLOCK < HEADER:  # the rest of a block too short for a chunk header is padding
             pos += BLOCK - pos % BLOCK
             continue
-        _, length, kind = struct.unpack("<IHB", data[pos:pos + HEADER])
+        _, length, kind = struct.unpack("<IHB", data[pos : pos + HEADER])
         if kind == 0:  # zero padding to the block's end
             pos += BLOCK - pos % BLOCK
             continue
-        body = data[pos + HEADER:pos + HEADER + length]
+        body = data[pos + HEADER : pos + HEADER + length]
         if len(body) < length:
             break
         pos += HEADER + length

@@ -10,8 +10,12 @@ from obelisk.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 
 
 def agent_signature(agent: LSTMActorCritic) -> dict:
-    return {"hidden_size": agent.hidden_size, "obs_size": agent.obs_size, "n_actions": agent.n_actions,
-            "egocentric_radius": agent.egocentric_radius}
+    return {
+        "hidden_size": agent.hidden_size,
+        "obs_size": agent.obs_size,
+        "n_actions": agent.n_actions,
+        "egocentric_radius": agent.egocentric_radius,
+    }
 
 
 def _egocentric_radius(path: str, lstm_inputs: int, obs_size: int) -> int:
@@ -21,13 +25,16 @@ def _egocentric_radius(path: str, lstm_inputs: int, obs_size: int) -> int:
     for radius in range(1, 9):
         if EgocentricView(radius).out_size == lstm_inputs:
             return radius
-    raise CheckpointError(f"checkpoint {path} has an LSTM input of {lstm_inputs}, which neither the "
-                          f"env's input ({obs_size}) nor any egocentric view gives")
+    raise CheckpointError(
+        f"checkpoint {path} has an LSTM input of {lstm_inputs}, which neither the "
+        f"env's input ({obs_size}) nor any egocentric view gives"
+    )
 
 
 def save_agent(path: str, agent: LSTMActorCritic, manifest: dict) -> None:
-    save_checkpoint(path, {"agent": agent.state_dict(), "manifest": manifest}, kind="agent",
-                    signature=agent_signature(agent))
+    save_checkpoint(
+        path, {"agent": agent.state_dict(), "manifest": manifest}, kind="agent", signature=agent_signature(agent)
+    )
 
 
 def load_agent(path: str, observation_spec, action_spec) -> tuple[LSTMActorCritic, dict]:

@@ -43,13 +43,12 @@ class EgocentricView(nn.Module):
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         lead, flat = obs.shape[:-1], obs.reshape(-1, obs.shape[-1])
-        planes = flat[:, :C.N_PLANES * C.N_CELLS].view(-1, C.N_PLANES, C.SIZE, C.SIZE)
+        planes = flat[:, : C.N_PLANES * C.N_CELLS].view(-1, C.N_PLANES, C.SIZE, C.SIZE)
         agent_cell = planes[:, 0].flatten(1).argmax(1)  # 0 if the agent plane is blank
         row, col = agent_cell // C.SIZE, agent_cell % C.SIZE
         others = nn.functional.pad(planes[:, 1:], (self.radius,) * 4)
-        others[:, STONE_PLANE] = nn.functional.pad(planes[:, 1 + STONE_PLANE], (self.radius,) * 4,
-                                                   value=1.0)
+        others[:, STONE_PLANE] = nn.functional.pad(planes[:, 1 + STONE_PLANE], (self.radius,) * 4, value=1.0)
         index = (row * self.padded_side + col)[:, None] + self.window  # [N, width**2]
         view = others.flatten(2).gather(2, index[:, None].expand(-1, others.shape[1], -1))
-        rest = flat[:, C.N_PLANES * C.N_CELLS:]
+        rest = flat[:, C.N_PLANES * C.N_CELLS :]
         return torch.cat([view.flatten(1), rest], dim=1).view(*lead, -1)

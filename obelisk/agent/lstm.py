@@ -38,8 +38,15 @@ from obelisk.agent.sparse import sparse_lstm
 class LSTMActorCritic(nn.Module):
     """Policy (``policy``: LSTM then a one-hot categorical actor) and critic heads over ``embed``."""
 
-    def __init__(self, observation_spec, action_spec, hidden_size: int = 128,
-                 obs_key: str = "observation", egocentric_radius: int = 0, sparse_input: bool = True):
+    def __init__(
+        self,
+        observation_spec,
+        action_spec,
+        hidden_size: int = 128,
+        obs_key: str = "observation",
+        egocentric_radius: int = 0,
+        sparse_input: bool = True,
+    ):
         super().__init__()
         obs_size = observation_spec[obs_key].shape[-1]
         n_actions = action_spec.shape[-1]
@@ -57,12 +64,15 @@ class LSTMActorCritic(nn.Module):
         # The LSTM's input product from the input's nonzero entries (``sparse.py``) in the pass over
         # whole episodes and in the fast episode's steps; TorchRL's per-step LSTMModule stays dense.
         self.sparse_input = sparse_input
-        self.lstm = LSTMModule(input_size=obs_size, hidden_size=hidden_size,
-                               in_key=obs_key, out_key="embed")
-        head = TensorDictModule(nn.Linear(hidden_size, n_actions), in_keys=["embed"],
-                                out_keys=["logits"])
-        self.actor = ProbabilisticActor(head, in_keys=["logits"], spec=action_spec.clone(),
-                                        distribution_class=OneHotCategorical, return_log_prob=True)
+        self.lstm = LSTMModule(input_size=obs_size, hidden_size=hidden_size, in_key=obs_key, out_key="embed")
+        head = TensorDictModule(nn.Linear(hidden_size, n_actions), in_keys=["embed"], out_keys=["logits"])
+        self.actor = ProbabilisticActor(
+            head,
+            in_keys=["logits"],
+            spec=action_spec.clone(),
+            distribution_class=OneHotCategorical,
+            return_log_prob=True,
+        )
         self.critic = ValueOperator(nn.Linear(hidden_size, 1), in_keys=["embed"])
         front = [self.view] if self.view is not None else []
         self.policy = TensorDictSequential(*front, self.lstm, self.actor)
@@ -78,8 +88,11 @@ class LSTMActorCritic(nn.Module):
         if self.sparse_input and self.view is None and self._from_rest(rollout):
             rollout["embed"] = sparse_lstm(self.lstm.lstm, rollout["observation"])
             return self.next_embed(rollout)
-        kernel = (mkldnn.flags(enabled=False, deterministic=None, allow_tf32=None, fp32_precision=None)
-                  if self.native_sequence_kernel else contextlib.nullcontext())
+        kernel = (
+            mkldnn.flags(enabled=False, deterministic=None, allow_tf32=None, fp32_precision=None)
+            if self.native_sequence_kernel
+            else contextlib.nullcontext()
+        )
         with set_recurrent_mode(True), kernel:
             self.lstm(rollout)
         return self.next_embed(rollout)
@@ -88,8 +101,11 @@ class LSTMActorCritic(nn.Module):
     def _from_rest(rollout: TensorDictBase) -> bool:
         """Does every row hold one episode from a zero state (what ``sparse_lstm`` runs)?"""
         keys = ("recurrent_state_h", "recurrent_state_c")
-        return (rollout.batch_dims == 2 and not rollout["is_init"][:, 1:].any()
-                and all(key not in rollout.keys() or not rollout[key][:, 0].any() for key in keys))
+        return (
+            rollout.batch_dims == 2
+            and not rollout["is_init"][:, 1:].any()
+            and all(key not in rollout.keys() or not rollout[key][:, 0].any() for key in keys)
+        )
 
     @staticmethod
     def next_embed(rollout: TensorDictBase) -> TensorDictBase:

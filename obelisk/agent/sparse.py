@@ -35,8 +35,9 @@ class SparseInputProduct(torch.autograd.Function):
         grad_x = grad @ table.t() if ctx.needs_input_grad[0] else None
         grad_table = None
         if ctx.needs_input_grad[1]:  # x.T @ grad, with x.T as a sparse matrix: ~5x faster than dense
-            sparse_t = torch.sparse_coo_tensor(torch.stack([cols, rows]), values, (table.shape[0], ctx.n_rows),
-                                               check_invariants=False)  # valid: from nonzero()
+            sparse_t = torch.sparse_coo_tensor(
+                torch.stack([cols, rows]), values, (table.shape[0], ctx.n_rows), check_invariants=False
+            )  # valid: from nonzero()
             grad_table = torch.sparse.mm(sparse_t, grad.contiguous())
         return grad_x, grad_table
 

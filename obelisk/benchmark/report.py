@@ -18,17 +18,39 @@ def _rows(result: dict) -> list[tuple[str, dict]]:
 
 def results_markdown(results: dict, meta: dict) -> str:
     """One section per family: conditions, thinking value, causal test, solved per symmetry and layout."""
-    lines = ["# Novelty benchmark", "", (f"`{meta['command']}` at commit `{meta['git_commit']}`, seed {meta['seed']}, "
-             f"eval.n_envs={meta['n_envs']}, agent `{meta['agent_checkpoint']}`."), ""]
+    lines = [
+        "# Novelty benchmark",
+        "",
+        (
+            f"`{meta['command']}` at commit `{meta['git_commit']}`, seed {meta['seed']}, "
+            f"eval.n_envs={meta['n_envs']}, agent `{meta['agent_checkpoint']}`."
+        ),
+        "",
+    ]
     for name, r in results.items():
-        lines += [f"## {name}: {' + '.join(r['withheld'])}", "", (f"{r['description']}. Split {r['split']}: "
-                  f"{r['n_maps']} maps, {r['simulator']['n_envs']} envs a condition."), "",
-                  "| condition | real-trial reward ± s.e. | solved ± s.e. |", "|---|---|---|"]
+        lines += [
+            f"## {name}: {' + '.join(r['withheld'])}",
+            "",
+            (
+                f"{r['description']}. Split {r['split']}: "
+                f"{r['n_maps']} maps, {r['simulator']['n_envs']} envs a condition."
+            ),
+            "",
+            "| condition | real-trial reward ± s.e. | solved ± s.e. |",
+            "|---|---|---|",
+        ]
         for label, s in _rows(r):
-            lines.append(f"| {label} | {s['reward']:.3f} ± {s['reward_se']:.3f} "
-                         f"| {s['solved']:.3f} ± {s['solved_se']:.3f} |")
-        lines += ["", (f"Thinking value (simulator - best of blank and none): "
-                  f"**{r['thinking_value']:+.3f} ± {r['thinking_value_se']:.3f}**"), ""]
+            lines.append(
+                f"| {label} | {s['reward']:.3f} ± {s['reward_se']:.3f} | {s['solved']:.3f} ± {s['solved_se']:.3f} |"
+            )
+        lines += [
+            "",
+            (
+                f"Thinking value (simulator - best of blank and none): "
+                f"**{r['thinking_value']:+.3f} ± {r['thinking_value_se']:.3f}**"
+            ),
+            "",
+        ]
         for group in ("by_symmetry", "by_layout"):
             cells = " | ".join(f"{k} {v:.3f}" for k, v in r[group].items())
             lines.append(f"Solved after simulator thinking, {group.replace('_', ' ')}: {cells}  ")

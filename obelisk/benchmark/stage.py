@@ -37,10 +37,8 @@ def conditions(family: Family, true_value: float) -> list[tuple[str, str, bool, 
     >>> [c[0] for c in conditions(FAMILIES["angels"], 2.0)]
     ['simulator', 'blank', 'none', 'causal=0.0', 'causal=-4.0']
     """
-    causal = [(f"causal={v}", "simulator", False, {family.key_event: v})
-              for v in family.causal[1:] if v != true_value]
-    return [("simulator", "simulator", False, {}), (BLANK, "simulator", True, {}), (NONE, "none", False, {}),
-            *causal]
+    causal = [(f"causal={v}", "simulator", False, {family.key_event: v}) for v in family.causal[1:] if v != true_value]
+    return [("simulator", "simulator", False, {}), (BLANK, "simulator", True, {}), (NONE, "none", False, {}), *causal]
 
 
 def summary(reward: torch.Tensor, solved: torch.Tensor) -> dict:
@@ -50,22 +48,40 @@ def summary(reward: torch.Tensor, solved: torch.Tensor) -> dict:
     {'reward': 2.0, 'reward_se': 1.0, 'solved': 0.5, 'solved_se': 0.3536, 'n_envs': 2}
     """
     n, p = reward.numel(), float(solved.float().mean())
-    se = float(reward.std() / n ** 0.5) if n > 1 else 0.0
-    return {"reward": round(float(reward.mean()), 4), "reward_se": round(se, 4), "solved": round(p, 4),
-            "solved_se": round((p * (1 - p) / n) ** 0.5, 4), "n_envs": n}
+    se = float(reward.std() / n**0.5) if n > 1 else 0.0
+    return {
+        "reward": round(float(reward.mean()), 4),
+        "reward_se": round(se, 4),
+        "solved": round(p, 4),
+        "solved_se": round((p * (1 - p) / n) ** 0.5, 4),
+        "n_envs": n,
+    }
 
 
-def play(agent: LSTMActorCritic, family: Family, maps: list[BenchmarkMap], condition: tuple, cfg: DictConfig,
-         device: str | torch.device) -> tuple[dict, torch.Tensor]:
+def play(
+    agent: LSTMActorCritic,
+    family: Family,
+    maps: list[BenchmarkMap],
+    condition: tuple,
+    cfg: DictConfig,
+    device: str | torch.device,
+) -> tuple[dict, torch.Tensor]:
     """One episode of every env of ``maps`` under ``condition``: its summary and ``[B]`` solved."""
     _label, mode, blank, rewards = condition
     replicas = max(1, int(cfg.eval.n_envs) // len(maps))
-    real = GridWorldEnv([m.task for m in maps], replicas=replicas, seed=int(cfg.seed), device=device,
-                        rewards=dict(cfg.env.rewards), dynamics=dict(cfg.env.dynamics),
-                        max_steps=int(cfg.thinking.trial_steps))
+    real = GridWorldEnv(
+        [m.task for m in maps],
+        replicas=replicas,
+        seed=int(cfg.seed),
+        device=device,
+        rewards=dict(cfg.env.rewards),
+        dynamics=dict(cfg.env.dynamics),
+        max_steps=int(cfg.thinking.trial_steps),
+    )
     plain = OmegaConf.to_object(cfg.thinking)
-    thinking = dataclasses.replace(plain, mode=mode, blank=blank, probes=ProbesConfig(),
-                                   rewards={**{k: None for k in plain.rewards}, **rewards})
+    thinking = dataclasses.replace(
+        plain, mode=mode, blank=blank, probes=ProbesConfig(), rewards={**{k: None for k in plain.rewards}, **rewards}
+    )
     env = thinking_env(real, thinking, int(cfg.seed))
     final = run_episode(agent, env, int(cfg.seed), cfg.eval.actions)
     marks = torch.stack([family.marks(m.task.rows) for m in maps]).repeat_interleave(replicas, 0)
@@ -86,15 +102,21 @@ def by_group(solved: torch.Tensor, groups: list, replicas: int) -> dict:
     return out
 
 
-def run_family(agent: LSTMActorCritic, family: Family, cfg: DictConfig, device: str | torch.device,
-               bar: tqdm | None = None) -> dict:
+def run_family(
+    agent: LSTMActorCritic, family: Family, cfg: DictConfig, device: str | torch.device, bar: tqdm | None = None
+) -> dict:
     """Every condition on ``family``'s split: the family's entry of ``results.json``."""
     from obelisk.tasks.families.maps import SYMMETRY_NAMES
 
     maps = family.split(cfg.benchmark.split, int(cfg.benchmark.map_seed))
     true_value = float(cfg.env.rewards[family.key_event])
-    out = {"withheld": list(family.withheld), "split": cfg.benchmark.split, "n_maps": len(maps),
-           "intended": family.intended, "description": family.description}
+    out = {
+        "withheld": list(family.withheld),
+        "split": cfg.benchmark.split,
+        "n_maps": len(maps),
+        "intended": family.intended,
+        "description": family.description,
+    }
     for condition in conditions(family, true_value):
         out[condition[0]], solved = play(agent, family, maps, condition, cfg, device)
         if condition[0] == "simulator":
@@ -116,10 +138,18 @@ def compact(results: dict) -> dict:
     """The last JSON line: per family its combination, each condition's reward and solved share,
     the thinking value and the causal test."""
     keep = ("reward", "reward_se", "solved", "solved_se")
-    return {"benchmark": {name: {
-        "withheld": r["withheld"], **{c: {k: r[c][k] for k in keep} for c in ("simulator", BLANK, NONE)},
-        "thinking_value": r["thinking_value"], "thinking_value_se": r["thinking_value_se"],
-        "causal": r["causal"]} for name, r in results.items()}}
+    return {
+        "benchmark": {
+            name: {
+                "withheld": r["withheld"],
+                **{c: {k: r[c][k] for k in keep} for c in ("simulator", BLANK, NONE)},
+                "thinking_value": r["thinking_value"],
+                "thinking_value_se": r["thinking_value_se"],
+                "causal": r["causal"],
+            }
+            for name, r in results.items()
+        }
+    }
 
 
 def benchmark_stage(cfg: DictConfig, agent: LSTMActorCritic | None = None, device: str | torch.device = "cpu") -> dict:
@@ -138,8 +168,12 @@ def benchmark_stage(cfg: DictConfig, agent: LSTMActorCritic | None = None, devic
         for family in families:
             bar.set_postfix_str(family.name)
             results[family.name] = run_family(agent, family, cfg, device, bar)
-    meta = manifest(cfg, n_envs=int(cfg.eval.n_envs), agent_checkpoint=cfg.eval.agent_checkpoint,
-                    benchmark=OmegaConf.to_container(cfg.benchmark, resolve=True))
+    meta = manifest(
+        cfg,
+        n_envs=int(cfg.eval.n_envs),
+        agent_checkpoint=cfg.eval.agent_checkpoint,
+        benchmark=OmegaConf.to_container(cfg.benchmark, resolve=True),
+    )
     with open(os.path.join(cfg.run_dir, "results.json"), "w") as f:
         json.dump({"manifest": meta, "families": results}, f, indent=2)
     with open(os.path.join(cfg.run_dir, "results.md"), "w") as f:

@@ -6,8 +6,15 @@ config (``obelisk.env.task``, ``obelisk.config``) does not load TorchRL.
 
 import importlib
 
-_MODULE_OF = {"INIT_STATE": "gridworld", "GridWorldEnv": "gridworld", "WithheldTaskError": "gridworld",
-              "check_not_withheld": "gridworld", "Dynamics": "rules", "Rewards": "rules", "World": "rules"}
+_MODULE_OF = {
+    "INIT_STATE": "gridworld",
+    "GridWorldEnv": "gridworld",
+    "WithheldTaskError": "gridworld",
+    "check_not_withheld": "gridworld",
+    "Dynamics": "rules",
+    "Rewards": "rules",
+    "World": "rules",
+}
 
 __all__ = sorted(_MODULE_OF)
 

@@ -32,8 +32,9 @@ def field_rows(device: torch.device) -> torch.Tensor:
     return rows[:, FIELDS].contiguous()
 
 
-def agent_fields(reward: torch.Tensor, action: torch.Tensor, t: torch.Tensor, max_steps: int,
-                 after_step: bool = True) -> torch.Tensor:
+def agent_fields(
+    reward: torch.Tensor, action: torch.Tensor, t: torch.Tensor, max_steps: int, after_step: bool = True
+) -> torch.Tensor:
     """The ``[B, 21]`` fields ``[816, 837)`` of the agent input (layout in ``cells``).
 
     One row gather gives the action one-hot and the constants (contiguous rows: much
@@ -50,32 +51,50 @@ def agent_fields(reward: torch.Tensor, action: torch.Tensor, t: torch.Tensor, ma
     return fields
 
 
-def agent_input(binary_obs: torch.Tensor, reward: torch.Tensor, action: torch.Tensor,
-                t: torch.Tensor, max_steps: int, after_step: bool = True) -> torch.Tensor:
+def agent_input(
+    binary_obs: torch.Tensor,
+    reward: torch.Tensor,
+    action: torch.Tensor,
+    t: torch.Tensor,
+    max_steps: int,
+    after_step: bool = True,
+) -> torch.Tensor:
     """The ``[B, 837]`` agent input from the ``[B, 816]`` binary obs, ``[B]`` reward and action index.
 
     ``after_step=False`` (a reset) leaves the previous-action one-hot at zero.
     """
     obs = torch.empty(binary_obs.shape[0], C.OBS_SIZE, device=binary_obs.device)
-    obs[:, :C.BINARY_SIZE] = binary_obs
+    obs[:, : C.BINARY_SIZE] = binary_obs
     obs[:, FIELDS] = agent_fields(reward, action, t, max_steps, after_step)
     return obs
 
 
-def step_output(obs: torch.Tensor, reward: torch.Tensor, t: torch.Tensor, max_steps: int,
-                with_reward: bool = True) -> TensorDict:
+def step_output(
+    obs: torch.Tensor, reward: torch.Tensor, t: torch.Tensor, max_steps: int, with_reward: bool = True
+) -> TensorDict:
     """The TensorDict of a full ``[B, 837]`` agent input: observation, binary_obs, done flags, reward."""
     batch = obs.shape[0]
     done = (t >= max_steps).view(batch, 1)
-    out = {"observation": obs, "binary_obs": obs[:, :C.BINARY_SIZE],
-           "done": done, "terminated": torch.zeros_like(done), "truncated": done.clone()}
+    out = {
+        "observation": obs,
+        "binary_obs": obs[:, : C.BINARY_SIZE],
+        "done": done,
+        "terminated": torch.zeros_like(done),
+        "truncated": done.clone(),
+    }
     if with_reward:
         out["reward"] = reward.view(batch, 1)
     return TensorDict(out, batch_size=torch.Size([batch]), device=obs.device)
 
 
-def env_output(binary_obs: torch.Tensor, reward: torch.Tensor, action: torch.Tensor,
-               t: torch.Tensor, max_steps: int, with_reward: bool = True) -> TensorDict:
+def env_output(
+    binary_obs: torch.Tensor,
+    reward: torch.Tensor,
+    action: torch.Tensor,
+    t: torch.Tensor,
+    max_steps: int,
+    with_reward: bool = True,
+) -> TensorDict:
     """Observation, binary_obs, done flags (truncated after ``max_steps``) and, after a step, reward."""
     obs = agent_input(binary_obs, reward, action, t, max_steps, after_step=with_reward)
     return step_output(obs, reward, t, max_steps, with_reward)

@@ -32,7 +32,6 @@ With ``thinking.reveal_real_trial=false``, the imagined trials show the time fra
 last-trial flag of the real trial's same step (``obelisk.thinking.ThinkingEnv.shown_step``).
 """
 
-
 from obelisk.choices import CELL_NAMES
 
 SIZE = 9
@@ -65,4 +64,3 @@ TIME_FRACTION = PREV_ACTION.stop
 LAST_TRIAL = TIME_FRACTION + 1
 END_OF_TRIAL = TIME_FRACTION + 2
 OBS_SIZE = 837
-

@@ -62,8 +62,8 @@ def check_not_withheld(tasks: Sequence[Task], withheld) -> None:
             if task.contains_all(combo):
                 label = task.name or f"#{i}"
                 raise WithheldTaskError(
-                    f"task {label} contains the withheld combination {'+'.join(combo)}; "
-                    "training tasks must not")
+                    f"task {label} contains the withheld combination {'+'.join(combo)}; training tasks must not"
+                )
 
 
 def action_index(one_hot: torch.Tensor) -> torch.Tensor:
@@ -72,8 +72,9 @@ def action_index(one_hot: torch.Tensor) -> torch.Tensor:
     return as_bytes.max(-1).indices  # max over bytes: faster than argmax
 
 
-def observe(world: World, reward: torch.Tensor, action: torch.Tensor, t: torch.Tensor,
-            max_steps: int, after_step: bool = True) -> torch.Tensor:
+def observe(
+    world: World, reward: torch.Tensor, action: torch.Tensor, t: torch.Tensor, max_steps: int, after_step: bool = True
+) -> torch.Tensor:
     """The ``[B, 837]`` agent input of a world, built in one fresh buffer (layout in ``cells``).
 
     The 16 MB of planes (at batch 5000) leave the cache as they are written, so the
@@ -81,10 +82,11 @@ def observe(world: World, reward: torch.Tensor, action: torch.Tensor, t: torch.T
     """
     batch = world.grid.shape[0]
     obs = torch.empty(batch, C.OBS_SIZE, device=world.grid.device)
-    rules.binary_planes(world.grid, out=obs[:, :C.CARRIED_SLICE.start])
-    tail = torch.cat([rules.carried_one_hot(world.carried),
-                      agent_fields(reward, action, t, max_steps, after_step)], dim=1)
-    obs[:, C.CARRIED_SLICE.start:] = tail
+    rules.binary_planes(world.grid, out=obs[:, : C.CARRIED_SLICE.start])
+    tail = torch.cat(
+        [rules.carried_one_hot(world.carried), agent_fields(reward, action, t, max_steps, after_step)], dim=1
+    )
+    obs[:, C.CARRIED_SLICE.start :] = tail
     return obs
 
 
@@ -104,14 +106,24 @@ class GridWorldEnv(EnvBase):
 
     batch_locked = True
 
-    def __init__(self, tasks, replicas: int = 1, seed: int = 0, device="cpu",
-                 rewards: Rewards | dict | None = None, dynamics: Dynamics | dict | None = None,
-                 max_steps: int = 30, random_flip: bool = False,
-                 withheld: Sequence[str] | Sequence[Sequence[str]] | None = None):
+    def __init__(
+        self,
+        tasks,
+        replicas: int = 1,
+        seed: int = 0,
+        device="cpu",
+        rewards: Rewards | dict | None = None,
+        dynamics: Dynamics | dict | None = None,
+        max_steps: int = 30,
+        random_flip: bool = False,
+        withheld: Sequence[str] | Sequence[Sequence[str]] | None = None,
+    ):
         tasks = [_as_task(t) for t in tasks]
         if not tasks or replicas < 1:
-            raise ValueError(f"GridWorldEnv needs at least one task and replicas >= 1, got "
-                             f"{len(tasks)} tasks and replicas={replicas}")
+            raise ValueError(
+                f"GridWorldEnv needs at least one task and replicas >= 1, got "
+                f"{len(tasks)} tasks and replicas={replicas}"
+            )
         check_not_withheld(tasks, withheld)
         batch = len(tasks) * replicas
         super().__init__(device=device, batch_size=torch.Size([batch]))
@@ -129,8 +141,9 @@ class GridWorldEnv(EnvBase):
         fruit = torch.tensor([t.fruit_scale for t in tasks], dtype=torch.float32)
         self._fruit_extra = ((fruit - 1.0) * self.rewards.fruit).repeat_interleave(replicas).to(self.device)
         angels = torch.tensor([t.angel_kill_scale for t in tasks], dtype=torch.float32)
-        self._angel_kill_extra = ((angels - 1.0) * self.rewards.zombie_killed_by_angel
-                                  ).repeat_interleave(replicas).to(self.device)
+        self._angel_kill_extra = (
+            ((angels - 1.0) * self.rewards.zombie_killed_by_angel).repeat_interleave(replicas).to(self.device)
+        )
         self._make_specs(batch)
         self._set_seed(seed)
 
@@ -141,22 +154,27 @@ class GridWorldEnv(EnvBase):
             for r, c in task.angel_doors():
                 doors[i, r, c] = True
         grid = grid.to(self.device)
-        world = World(grid, torch.zeros(grid.shape[0], dtype=torch.uint8, device=self.device),
-                      ((grid == C.EMPTY_TREE) * self.dynamics.regrow_steps).to(torch.uint8))
+        world = World(
+            grid,
+            torch.zeros(grid.shape[0], dtype=torch.uint8, device=self.device),
+            ((grid == C.EMPTY_TREE) * self.dynamics.regrow_steps).to(torch.uint8),
+        )
         return world, doors.repeat_interleave(replicas, 0).to(self.device)
 
     def _make_specs(self, batch: int) -> None:
         shape = torch.Size([batch])
         self.observation_spec = Composite(
             observation=Unbounded(shape=(batch, C.OBS_SIZE), dtype=torch.float32, device=self.device),
-            binary_obs=Binary(n=C.BINARY_SIZE, shape=(batch, C.BINARY_SIZE), dtype=torch.float32,
-                              device=self.device),
-            shape=shape, device=self.device)
+            binary_obs=Binary(n=C.BINARY_SIZE, shape=(batch, C.BINARY_SIZE), dtype=torch.float32, device=self.device),
+            shape=shape,
+            device=self.device,
+        )
         self.action_spec = OneHot(C.N_ACTIONS, shape=(batch, C.N_ACTIONS), device=self.device)
         self.reward_spec = Unbounded(shape=(batch, 1), device=self.device)
         done = Categorical(2, shape=(batch, 1), dtype=torch.bool, device=self.device)
-        self.done_spec = Composite(done=done, terminated=done.clone(), truncated=done.clone(),
-                                   shape=shape, device=self.device)
+        self.done_spec = Composite(
+            done=done, terminated=done.clone(), truncated=done.clone(), shape=shape, device=self.device
+        )
 
     def _set_seed(self, seed: int | None):
         self.rng = randomness.make_generator(self.device, 0 if seed is None else seed)
@@ -169,8 +187,9 @@ class GridWorldEnv(EnvBase):
 
     def initial_state(self) -> TensorDict:
         """Each env's start of episode, to hand to another env's ``reset`` (key ``init_state``)."""
-        return TensorDict(dict(self._initial._asdict(), doors=self._initial_doors),
-                          batch_size=self.batch_size, device=self.device)
+        return TensorDict(
+            dict(self._initial._asdict(), doors=self._initial_doors), batch_size=self.batch_size, device=self.device
+        )
 
     def angel_door_open(self) -> torch.Tensor:
         """``[B]`` bool: has any cell of the angels' door been destroyed? (False without one)."""
@@ -215,12 +234,14 @@ class GridWorldEnv(EnvBase):
             self._initial_doors = pick(doors, self._initial_doors)
             self._flipped = pick(flip, self._flipped)
             self._t = pick(torch.zeros_like(self._t), self._t)
-        self._world = World(*(pick(n, o) for n, o in zip(self._initial, self._world))) \
-            if mask is not None else self._initial
+        self._world = (
+            World(*(pick(n, o) for n, o in zip(self._initial, self._world))) if mask is not None else self._initial
+        )
         self._doors = self._initial_doors
         zeros = torch.zeros(self.batch_size, device=self.device)
-        return self._output(zeros, torch.zeros(self.batch_size, dtype=torch.long, device=self.device),
-                            with_reward=False)
+        return self._output(
+            zeros, torch.zeros(self.batch_size, dtype=torch.long, device=self.device), with_reward=False
+        )
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         action = action_index(tensordict["action"])
@@ -230,8 +251,9 @@ class GridWorldEnv(EnvBase):
         """Step every env by its ``[B]`` int64 action index on plain tensors (what ``_step`` does,
         without the TensorDict output); returns the ``[B]`` float32 reward."""
         draws = rules.sample_draws(self.rng, self.batch_size[0], self.device)
-        self._world, reward, kills = rules.step_counting_angel_kills(self._world, action, draws,
-                                                                     self.rewards, self.dynamics)
+        self._world, reward, kills = rules.step_counting_angel_kills(
+            self._world, action, draws, self.rewards, self.dynamics
+        )
         eaten = fruit_eaten(self._world, self.dynamics.regrow_steps)
         reward = (reward + self._fruit_extra * eaten + self._angel_kill_extra * kills) * self._reward_scale
         self._t = self._t + 1
@@ -243,5 +265,9 @@ class GridWorldEnv(EnvBase):
 
     def settings(self) -> dict:
         """The rules' constants, for logs and manifests."""
-        return {"rewards": asdict(self.rewards), "dynamics": asdict(self.dynamics),
-                "max_steps": self.max_steps, "random_flip": self.random_flip}
+        return {
+            "rewards": asdict(self.rewards),
+            "dynamics": asdict(self.dynamics),
+            "max_steps": self.max_steps,
+            "random_flip": self.random_flip,
+        }

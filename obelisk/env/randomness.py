@@ -24,8 +24,7 @@ def random_words(n: int, generator: torch.Generator, device: torch.device | str)
     return torch.empty(n, dtype=torch.int32, device=device).random_(generator=generator)
 
 
-def uniform(shape: tuple | torch.Size, generator: torch.Generator,
-            device: torch.device | str) -> torch.Tensor:
+def uniform(shape: tuple | torch.Size, generator: torch.Generator, device: torch.device | str) -> torch.Tensor:
     """Float32 uniforms in ``[0, 1)`` of ``shape``, on ``device``."""
     return torch.rand(shape, generator=generator, device=device)
 

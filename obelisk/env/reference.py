@@ -25,8 +25,20 @@ mob wants), zombies next to an angel die, zombies next to the agent touch it.
 
 from dataclasses import dataclass
 
-from obelisk.env.cells import (AGENT, ANGEL, COW, DIGGABLE, EMPTY, EMPTY_TREE, KILLER, PICKABLE,
-                               SIZE, STONE, TREE, ZOMBIE)
+from obelisk.env.cells import (
+    AGENT,
+    ANGEL,
+    COW,
+    DIGGABLE,
+    EMPTY,
+    EMPTY_TREE,
+    KILLER,
+    PICKABLE,
+    SIZE,
+    STONE,
+    TREE,
+    ZOMBIE,
+)
 from obelisk.env.rules import Dynamics, Rewards
 
 # (dr, dc) of each action: no-op, move up/down/left/right, drop up/down/left/right.
@@ -123,7 +135,7 @@ def mob_direction(code: int, r: int, c: int, agent: tuple, draw: int, chase_p: f
     if code != ZOMBIE or not chases:
         return draw & 3
     ar, ac = agent
-    vertical = 1 if ar > r else 0   # down or up
+    vertical = 1 if ar > r else 0  # down or up
     horizontal = 3 if ac > c else 2  # right or left
     if ar == r:
         return horizontal
@@ -157,8 +169,12 @@ def neighbour_codes(grid, r: int, c: int) -> list:
 
 
 def angels_kill(world: RefWorld, rewards: Rewards) -> float:
-    doomed = [(r, c) for r in range(SIZE) for c in range(SIZE)
-              if world.grid[r][c] == ZOMBIE and ANGEL in neighbour_codes(world.grid, r, c)]
+    doomed = [
+        (r, c)
+        for r in range(SIZE)
+        for c in range(SIZE)
+        if world.grid[r][c] == ZOMBIE and ANGEL in neighbour_codes(world.grid, r, c)
+    ]
     for r, c in doomed:
         world.grid[r][c] = EMPTY
     return len(doomed) * rewards.zombie_killed_by_angel

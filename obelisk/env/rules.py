@@ -37,10 +37,26 @@ DRAW_HIGH = 1 << 15
 CHASE_SHIFT = 2
 CHASE_RESOLUTION = DRAW_HIGH >> CHASE_SHIFT
 
-__all__ = ["DIRECTIONS", "Dynamics", "Rewards", "World", "agent_act", "agent_position",
-           "angels_kill", "binary_observation", "fruit_eaten", "binary_planes", "carried_one_hot",
-           "mob_directions", "move_mobs", "sample_draws", "step", "step_counting_angel_kills", "tick_trees",
-           "zombie_touch"]
+__all__ = [
+    "DIRECTIONS",
+    "Dynamics",
+    "Rewards",
+    "World",
+    "agent_act",
+    "agent_position",
+    "angels_kill",
+    "binary_observation",
+    "fruit_eaten",
+    "binary_planes",
+    "carried_one_hot",
+    "mob_directions",
+    "move_mobs",
+    "sample_draws",
+    "step",
+    "step_counting_angel_kills",
+    "tick_trees",
+    "zombie_touch",
+]
 PAD = C.SIZE  # zeros around a flat batch, so that every neighbour view stays in bounds
 U8 = torch.uint8
 assert C.TREE == C.EMPTY_TREE - 1 and C.EMPTY == 0  # fruiting and killing are subtractions
@@ -96,7 +112,7 @@ def is_code(x: torch.Tensor, code: int) -> torch.Tensor:
 
 def look(padded: torch.Tensor, offset: int, n: int) -> torch.Tensor:
     """The view whose cell ``i`` holds cell ``i + offset`` of the unpadded flat vector."""
-    return padded[PAD + offset:PAD + offset + n]
+    return padded[PAD + offset : PAD + offset + n]
 
 
 def padded_empty(n: int, device) -> torch.Tensor:
@@ -160,8 +176,9 @@ def agent_act(world: World, action: torch.Tensor, rewards: Rewards, dynamics: Dy
     return world, reward
 
 
-def mob_directions(grid: torch.Tensor, draws: torch.Tensor, chase_p: float,
-                   agent: torch.Tensor | None = None) -> torch.Tensor:
+def mob_directions(
+    grid: torch.Tensor, draws: torch.Tensor, chase_p: float, agent: torch.Tensor | None = None
+) -> torch.Tensor:
     """Each cell's intended direction (0-3, as ``DIRECTIONS``), ``[B, 9, 9]`` uint8.
 
     Zombies chase the agent with probability ``chase_p`` (along the row or the
@@ -191,8 +208,7 @@ def _move(grid: torch.Tensor, direction: torch.Tensor) -> torch.Tensor:
     wish = padded_empty(n, device)  # 0: no mob, k + 1: wants direction k
     torch.add(direction, 1, out=look(wish, 0, n))
     look(wish, 0, n).mul_(torch.lt(grid - C.ZOMBIE, 3, out=torch.empty_like(grid)))  # codes 2-4
-    arrive = [torch.eq(look(wish, -off, n), came[k], out=torch.empty_like(grid))
-              for k, off in enumerate(OFFSETS)]
+    arrive = [torch.eq(look(wish, -off, n), came[k], out=torch.empty_like(grid)) for k, off in enumerate(OFFSETS)]
     wanted = arrive[0] + arrive[1]
     wanted += arrive[2]
     wanted += arrive[3]
@@ -226,8 +242,7 @@ def _angels_kill(padded: torch.Tensor, n: int):
 
 def angels_kill(world: World, rewards: Rewards):
     """Zombies next to an angel die. Returns ``(world, reward)``."""
-    grid, kills = _angels_kill(torch.nn.functional.pad(world.grid.reshape(-1), (PAD, PAD)),
-                               world.grid.numel())
+    grid, kills = _angels_kill(torch.nn.functional.pad(world.grid.reshape(-1), (PAD, PAD)), world.grid.numel())
     return world._replace(grid=grid.view_as(world.grid)), kills * rewards.zombie_killed_by_angel
 
 
@@ -252,15 +267,15 @@ def zombie_touch(world: World, rewards: Rewards) -> torch.Tensor:
     return _touches(world.grid.reshape(-1), agent) * rewards.zombie_touch
 
 
-def step(world: World, action: torch.Tensor, draws: torch.Tensor,
-         rewards: Rewards, dynamics: Dynamics):
+def step(world: World, action: torch.Tensor, draws: torch.Tensor, rewards: Rewards, dynamics: Dynamics):
     """One full step of every env. Returns ``(world, reward)`` with reward ``[B]`` float."""
     world, reward, _ = step_counting_angel_kills(world, action, draws, rewards, dynamics)
     return world, reward
 
 
-def step_counting_angel_kills(world: World, action: torch.Tensor, draws: torch.Tensor,
-                              rewards: Rewards, dynamics: Dynamics):
+def step_counting_angel_kills(
+    world: World, action: torch.Tensor, draws: torch.Tensor, rewards: Rewards, dynamics: Dynamics
+):
     """``step``, also returning the ``[B]`` float count of zombies the angels killed in it."""
     world = tick_trees(world)  # new tensors: the action writes into them
     world, reward, agent = _agent_act(world, action, rewards, dynamics, fresh=True)
@@ -294,6 +309,6 @@ def binary_observation(world: World, out: torch.Tensor | None = None) -> torch.T
     batch = world.grid.shape[0]
     if out is None:
         out = torch.empty(batch, C.BINARY_SIZE, device=world.grid.device)
-    binary_planes(world.grid, out[:, :C.CARRIED_SLICE.start])
+    binary_planes(world.grid, out[:, : C.CARRIED_SLICE.start])
     out[:, C.CARRIED_SLICE] = carried_one_hot(world.carried)
     return out

@@ -88,14 +88,18 @@ def _targets() -> list[int]:
 
 @functools.lru_cache(maxsize=32)
 def act_table(device: torch.device, rewards, regrow_steps: int) -> ActTable:
-    cases = [act_case(kind, carried, target, rewards, regrow_steps)
-             for kind in (NOOP, MOVE, DROP) for carried in range(C.N_CODES)
-             for target in range(C.N_CODES)]
+    cases = [
+        act_case(kind, carried, target, rewards, regrow_steps)
+        for kind in (NOOP, MOVE, DROP)
+        for carried in range(C.N_CODES)
+        for target in range(C.N_CODES)
+    ]
     return ActTable(
         target=torch.tensor(_targets(), device=device),
         kind_base=torch.tensor(ACTION_KIND, device=device) * C.N_CODES * C.N_CODES,
         outcome=torch.tensor([case[:5] for case in cases], dtype=torch.uint8, device=device),
-        reward=torch.tensor([case[5] for case in cases], dtype=torch.float32, device=device))
+        reward=torch.tensor([case[5] for case in cases], dtype=torch.float32, device=device),
+    )
 
 
 def chase_dir(agent: int, cell: int, horizontal_first: bool) -> int:
@@ -111,10 +115,11 @@ def layout(batch: int, device: torch.device) -> Layout:
     cells = [divmod(i, C.SIZE) for i in range(C.N_CELLS)]
     inside = [[in_grid(r + dr, c + dc) for r, c in cells] for dr, dc in DIRECTIONS]
     tile = lambda values: torch.tensor(values, dtype=torch.uint8, device=device).repeat(batch)  # noqa: E731
-    chase = [[chase_dir(a, i, False) | chase_dir(a, i, True) << 2 for i in range(C.N_CELLS)]
-             for a in range(C.N_CELLS)]
-    neighbour = [[(r + dr) * C.SIZE + c + dc if in_grid(r + dr, c + dc) else r * C.SIZE + c
-                  for dr, dc in DIRECTIONS] for r, c in cells]
+    chase = [[chase_dir(a, i, False) | chase_dir(a, i, True) << 2 for i in range(C.N_CELLS)] for a in range(C.N_CELLS)]
+    neighbour = [
+        [(r + dr) * C.SIZE + c + dc if in_grid(r + dr, c + dc) else r * C.SIZE + c for dr, dc in DIRECTIONS]
+        for r, c in cells
+    ]
     return Layout(
         base=torch.arange(batch, device=device) * C.N_CELLS,
         came=tuple(tile([k + 1 if ok else NEVER for ok in inside[OPPOSITE[k]]]) for k in range(4)),
@@ -123,5 +128,7 @@ def layout(batch: int, device: torch.device) -> Layout:
         neighbour=torch.tensor(neighbour, device=device),
         cell_index=torch.arange(C.N_CELLS, dtype=torch.float32, device=device),
         plane_codes=torch.arange(1, C.N_CODES, dtype=torch.float32, device=device),
-        carried_rows=torch.tensor([[float(code == block) for block in C.BLOCKS]
-                                   for code in range(C.N_CODES)], device=device))
+        carried_rows=torch.tensor(
+            [[float(code == block) for block in C.BLOCKS] for code in range(C.N_CODES)], device=device
+        ),
+    )

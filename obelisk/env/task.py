@@ -15,9 +15,19 @@ from obelisk.env import cells as C
 if TYPE_CHECKING:
     import torch
 
-SYMBOLS = {".": C.EMPTY, "@": C.AGENT, "Z": C.ZOMBIE, "C": C.COW, "A": C.ANGEL,
-           "#": C.STONE, "D": C.DIGGABLE, "P": C.PICKABLE, "X": C.KILLER,
-           "T": C.TREE, "t": C.EMPTY_TREE}
+SYMBOLS = {
+    ".": C.EMPTY,
+    "@": C.AGENT,
+    "Z": C.ZOMBIE,
+    "C": C.COW,
+    "A": C.ANGEL,
+    "#": C.STONE,
+    "D": C.DIGGABLE,
+    "P": C.PICKABLE,
+    "X": C.KILLER,
+    "T": C.TREE,
+    "t": C.EMPTY_TREE,
+}
 SYMBOL_OF = {code: symbol for symbol, code in SYMBOLS.items()}
 
 
@@ -89,8 +99,9 @@ class Task:
         neither stone nor diggable; it counts only if the agent is not in it.
         Empty when the map has no such room (``door_open`` is then undefined).
         """
-        open_cells = {(r, c) for r in range(C.SIZE) for c in range(C.SIZE)
-                      if self.rows[r][c] not in (C.STONE, C.DIGGABLE)}
+        open_cells = {
+            (r, c) for r in range(C.SIZE) for c in range(C.SIZE) if self.rows[r][c] not in (C.STONE, C.DIGGABLE)
+        }
         seen, doors = set(), set()
         for start in sorted(open_cells):
             if self.rows[start[0]][start[1]] != C.ANGEL or start in seen:

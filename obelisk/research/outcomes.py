@@ -47,8 +47,14 @@ def killer_outcomes(start: World, end: World, angel_door: torch.Tensor) -> dict[
     kept = carried | on_map
     fewer = _count(end.grid, C.ZOMBIE) < _count(start.grid, C.ZOMBIE)
     spent = no_door & ~kept
-    return {"angel_door": angel, "other_door": other, "killed_zombie": spent & fewer,
-            "spent_elsewhere": spent & ~fewer, "carried": carried, "on_map": on_map}
+    return {
+        "angel_door": angel,
+        "other_door": other,
+        "killed_zombie": spent & fewer,
+        "spent_elsewhere": spent & ~fewer,
+        "carried": carried,
+        "on_map": on_map,
+    }
 
 
 class OutcomeRecorder:
@@ -85,8 +91,11 @@ class OutcomeRecorder:
             left, dug = _count(end.grid, C.ZOMBIE).float(), door_step > 0
             at_door = ((end.grid == C.AGENT) & _with_neighbours(self.angel_door)).flatten(1).any(1).float()
             shares["zombies_left"].append(round(float(left.mean()), 4))
-            for name, value, digits in (("door_step", door_step.float(), 2), ("zombies_left_door_dug", left, 4),
-                                        ("at_door_door_dug", at_door, 4)):
+            for name, value, digits in (
+                ("door_step", door_step.float(), 2),
+                ("zombies_left_door_dug", left, 4),
+                ("at_door_door_dug", at_door, 4),
+            ):
                 shares[name].append(round(float(value[dug].mean()), digits) if dug.any() else None)
         return shares
 
@@ -94,6 +103,7 @@ class OutcomeRecorder:
 def _with_neighbours(cells: torch.Tensor) -> torch.Tensor:
     """``[B, 9, 9]`` bool: the cells and their four neighbours (where the agent plugs a doorway)."""
     padded = torch.nn.functional.pad(cells.float(), (1, 1, 1, 1))
-    near = (padded[:, 1:-1, 1:-1] + padded[:, :-2, 1:-1] + padded[:, 2:, 1:-1]
-            + padded[:, 1:-1, :-2] + padded[:, 1:-1, 2:])
+    near = (
+        padded[:, 1:-1, 1:-1] + padded[:, :-2, 1:-1] + padded[:, 2:, 1:-1] + padded[:, 1:-1, :-2] + padded[:, 1:-1, 2:]
+    )
     return near > 0

@@ -77,8 +77,9 @@ class PlannedSimulator(GridWorldEnv):
     def _prepare_plans(self, grid: torch.Tensor) -> None:
         """Per env: its map's tables (built once per distinct map), phase 0."""
         maps, which = torch.unique(grid.flatten(1), dim=0, return_inverse=True)
-        per_map = [plan_tables(m.view(C.SIZE, C.SIZE).tolist(), self.plan, f"map {i} of the batch")
-                   for i, m in enumerate(maps)]
+        per_map = [
+            plan_tables(m.view(C.SIZE, C.SIZE).tolist(), self.plan, f"map {i} of the batch") for i, m in enumerate(maps)
+        ]
         n_phases = max(len(dig) for _, dig, _, _ in per_map)
         pad = lambda x, n, value: torch.cat([x, x.new_full((n - len(x), *x.shape[1:]), value)])  # noqa: E731
         tables = torch.stack([pad(t, n_phases + 1, 0) for t, _, _, _ in per_map])

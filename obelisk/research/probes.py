@@ -54,19 +54,28 @@ class ProbedThinkingEnv(ThinkingEnv):
         return obs
 
 
-def probed_thinking_env(real: GridWorldEnv, thinking: ThinkingConfig, seed: int,
-                        decoy_shift: int = 0) -> ProbedThinkingEnv:
+def probed_thinking_env(
+    real: GridWorldEnv, thinking: ThinkingConfig, seed: int, decoy_shift: int = 0
+) -> ProbedThinkingEnv:
     """The simulator-thinking env ``thinking.probes`` describes (``decoy_shift``: the decoy's offset)."""
     probes = thinking.probes
     if probes.decoy and not decoy_shift:
-        raise ValueError("thinking.probes.decoy imagines another task of the batch: it needs several "
-                         "tasks (eval.pool_file)")
+        raise ValueError(
+            "thinking.probes.decoy imagines another task of the batch: it needs several tasks (eval.pool_file)"
+        )
     if probes.plan is not None:
-        imagination = PlannedSimulator(real.tasks, probes.plan,
-                                       **simulator_kwargs(real, seed + 1, imagined_rewards(real, thinking)))
+        imagination = PlannedSimulator(
+            real.tasks, probes.plan, **simulator_kwargs(real, seed + 1, imagined_rewards(real, thinking))
+        )
     else:
         imagination = imagination_for(real, thinking, seed)
-    return ProbedThinkingEnv(real, imagination, thinking.n_thinking_trials, thinking.trial_steps,
-                             blank_imagination=thinking.blank, decoy_shift=decoy_shift if probes.decoy else 0,
-                             hidden_codes=[C.CODE_OF[name] for name in probes.hide],
-                             reveal_real_trial=thinking.reveal_real_trial)
+    return ProbedThinkingEnv(
+        real,
+        imagination,
+        thinking.n_thinking_trials,
+        thinking.trial_steps,
+        blank_imagination=thinking.blank,
+        decoy_shift=decoy_shift if probes.decoy else 0,
+        hidden_codes=[C.CODE_OF[name] for name in probes.hide],
+        reveal_real_trial=thinking.reveal_real_trial,
+    )

@@ -189,9 +189,18 @@ DEVELOPMENT_ASCII = {
 # (a near-random policy digs it 17x as often) and ``dig_the_door_near`` in place of
 # ``dig_or_kill``: dig_ahead -> dig_the_door_near -> dig_the_door are steps, without which
 # dig_the_door is never found. The test task stays novel as a combination.
-LAYOUT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_ahead", "dig_the_door",
-                   "cows_not_angels", "angels_kill_zombies", "avoid_zombies", "free_the_angels_here",
-                   "dig_the_door_near")
+LAYOUT_STARTING = (
+    "pick_and_drop",
+    "kill_zombies",
+    "kill_cows",
+    "dig_ahead",
+    "dig_the_door",
+    "cows_not_angels",
+    "angels_kill_zombies",
+    "avoid_zombies",
+    "free_the_angels_here",
+    "dig_the_door_near",
+)
 
 # The layout set and the test task's map with trees for angels, both ways round.
 ZOMBIE_DOOR_STARTING = LAYOUT_STARTING + ("dig_the_door_zombies", "dig_the_door_zombies_mirror")
@@ -202,8 +211,14 @@ ZOMBIE_DOOR_STARTING = LAYOUT_STARTING + ("dig_the_door_zombies", "dig_the_door_
 # tasting tells them apart, and an imagined trial tastes for free: dig in imagination, then
 # dig for real only where the imagined fruit paid. In ``dig_or_kill`` and the zombie tasks
 # the choice cannot wait for a real taste: the one killer digs the door or kills a zombie.
-LOOKALIKE_TWINS = ("dig_ahead", "dig_the_door_near", "dig_the_door", "dig_or_kill",
-                   "dig_the_door_zombies", "dig_the_door_zombies_mirror")
+LOOKALIKE_TWINS = (
+    "dig_ahead",
+    "dig_the_door_near",
+    "dig_the_door",
+    "dig_or_kill",
+    "dig_the_door_zombies",
+    "dig_the_door_zombies_mirror",
+)
 # The paper's own starting tasks with fruit (``experiment=research/twins``: none is test-derived).
 PAPER_POISON_TWINS = ("dig_to_trees", "fruit_trees", "dig_or_kill")
 POISON_TWINS = LOOKALIKE_TWINS + PAPER_POISON_TWINS[:2]
@@ -222,9 +237,14 @@ ANGEL_ROOM_STARTING = LOOKALIKE_STARTING + ("dig_to_the_angels", "dig_to_the_ang
 # On the open and wide maps an angel's kill costs twice what it paid (scale -2). At -1
 # freeing still beats staying there (-12.18 against -14.45, scripted), so the curse would ask
 # nothing; at -2 freeing scores -19.01 and staying is the better plan.
-CURSED_TWINS = {"free_the_angels_here": -1.0, "angels_kill_zombies": -1.0,
-                "free_the_angels_open": -2.0, "free_the_angels_open_mirror": -2.0,
-                "free_the_angels_wide": -2.0, "free_the_angels_wide_mirror": -2.0}  # name: angel_kill_scale
+CURSED_TWINS = {
+    "free_the_angels_here": -1.0,
+    "angels_kill_zombies": -1.0,
+    "free_the_angels_open": -2.0,
+    "free_the_angels_open_mirror": -2.0,
+    "free_the_angels_wide": -2.0,
+    "free_the_angels_wide_mirror": -2.0,
+}  # name: angel_kill_scale
 CURSED = "_cursed"
 TWIN_NAMES = tuple(name + POISON for name in POISON_TWINS) + tuple(name + CURSED for name in CURSED_TWINS)
 
@@ -233,10 +253,19 @@ TWIN_NAMES = tuple(name + POISON for name in POISON_TWINS) + tuple(name + CURSED
 # element swapped or a wall cell moved), with their twins. The research protocol's
 # training split forbids such tasks: none is in DEFAULT_STARTING (tests/test_benchmark.py checks
 # it), and a result that trains on one is not a zero-shot result on the test task.
-TEST_DERIVED = ("dig_the_door", "dig_the_door_near", "free_the_angels_here", "free_the_angels_open",
-                "free_the_angels_open_mirror", "free_the_angels_wide", "free_the_angels_wide_mirror",
-                "dig_the_door_zombies", "dig_the_door_zombies_mirror", "dig_to_the_angels",
-                "dig_to_the_angels_mirror")
+TEST_DERIVED = (
+    "dig_the_door",
+    "dig_the_door_near",
+    "free_the_angels_here",
+    "free_the_angels_open",
+    "free_the_angels_open_mirror",
+    "free_the_angels_wide",
+    "free_the_angels_wide_mirror",
+    "dig_the_door_zombies",
+    "dig_the_door_zombies_mirror",
+    "dig_to_the_angels",
+    "dig_to_the_angels_mirror",
+)
 
 
 def is_test_derived(name: str) -> bool:

@@ -32,17 +32,34 @@ from obelisk.tasks.task import Task
 DEFAULT_WITHHELD = ("zombie", "angel", "killer")
 
 # What a task may hold besides the agent, as ``Task.elements()`` names them.
-ELEMENTS = ("zombie", "cow", "angel", "stone", "diggable", "pickable", "killer",
-            "fruit_tree", "empty_tree")
+ELEMENTS = ("zombie", "cow", "angel", "stone", "diggable", "pickable", "killer", "fruit_tree", "empty_tree")
 KINDS = ("agent",) + ELEMENTS  # what gets placed: the agent once, in the open, never in a room
 # (fewest, most) of each drawn element in the open space and, all rooms together,
 # inside the rooms. Stone and diggable may be 0 in the open: rooms already show them.
-OPEN_COUNTS = {"agent": (1, 1), "zombie": (1, 4), "cow": (1, 3), "angel": (1, 3), "stone": (0, 6),
-               "diggable": (0, 3), "pickable": (1, 4), "killer": (1, 2),
-               "fruit_tree": (1, 3), "empty_tree": (1, 2)}
-ROOM_COUNTS = {"agent": (0, 0), "zombie": (0, 1), "cow": (0, 2), "angel": (0, 4), "stone": (0, 0),
-               "diggable": (0, 0), "pickable": (0, 2), "killer": (0, 1),
-               "fruit_tree": (0, 3), "empty_tree": (0, 1)}
+OPEN_COUNTS = {
+    "agent": (1, 1),
+    "zombie": (1, 4),
+    "cow": (1, 3),
+    "angel": (1, 3),
+    "stone": (0, 6),
+    "diggable": (0, 3),
+    "pickable": (1, 4),
+    "killer": (1, 2),
+    "fruit_tree": (1, 3),
+    "empty_tree": (1, 2),
+}
+ROOM_COUNTS = {
+    "agent": (0, 0),
+    "zombie": (0, 1),
+    "cow": (0, 2),
+    "angel": (0, 4),
+    "stone": (0, 0),
+    "diggable": (0, 0),
+    "pickable": (0, 2),
+    "killer": (0, 1),
+    "fruit_tree": (0, 3),
+    "empty_tree": (0, 1),
+}
 ROOM_SHAPES = ((2, 2), (2, 3), (3, 2), (3, 3))  # interior (rows, columns), walls add one of each
 
 
@@ -53,8 +70,8 @@ def _top_left_rooms() -> torch.Tensor:
         doors = [(height, c) for c in range(width)] + [(r, width) for r in range(height)]
         for door in doors:
             room = torch.zeros(3, C.SIZE, C.SIZE, dtype=torch.bool)
-            room[0, height, :width + 1] = True  # the grid's edge closes the other two sides
-            room[0, :height + 1, width] = True
+            room[0, height, : width + 1] = True  # the grid's edge closes the other two sides
+            room[0, : height + 1, width] = True
             room[1, :height, :width] = True
             room[0][door], room[2][door] = False, True
             rooms.append(room)
@@ -71,8 +88,9 @@ def _corner_rooms() -> torch.Tensor:
 CORNER_ROOMS = _corner_rooms()
 
 
-def draw_elements(n: int, generator: torch.Generator, withheld,
-                  p_element: float = 0.5, p_rooms: float = 0.5) -> tuple[torch.Tensor, torch.Tensor]:
+def draw_elements(
+    n: int, generator: torch.Generator, withheld, p_element: float = 0.5, p_rooms: float = 0.5
+) -> tuple[torch.Tensor, torch.Tensor]:
     """Which elements each task may hold, ``[n, len(ELEMENTS)]`` bool, never all of ``withheld``
     (one combination, or each of a list of them); and ``[n]`` bool: does it get rooms (then it
     holds stone and diggable)."""
@@ -115,8 +133,13 @@ def _draw_rooms(with_rooms: torch.Tensor, generator: torch.Generator) -> torch.T
     return rooms
 
 
-def _place(grid: torch.Tensor, areas: list[torch.Tensor], counts: list[torch.Tensor],
-           codes: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+def _place(
+    grid: torch.Tensor,
+    areas: list[torch.Tensor],
+    counts: list[torch.Tensor],
+    codes: torch.Tensor,
+    generator: torch.Generator,
+) -> torch.Tensor:
     """Fill disjoint ``areas[a]`` with ``counts[a][:, k]`` cells of ``codes[k]`` each, on random cells.
 
     One sort serves every area: cells get random keys in ``[a, a + 1)`` for area ``a``
@@ -135,7 +158,8 @@ def _place(grid: torch.Tensor, areas: list[torch.Tensor], counts: list[torch.Ten
         start = stop
     order = keys.argsort(dim=1, stable=True)
     rank = torch.empty(n, C.N_CELLS, dtype=torch.int32).scatter_(
-        1, order, torch.arange(C.N_CELLS, dtype=torch.int32).expand(n, -1))
+        1, order, torch.arange(C.N_CELLS, dtype=torch.int32).expand(n, -1)
+    )
     kind = torch.searchsorted(torch.cat(ends, 1), rank, right=True, out_int32=True)
     with_nothing = torch.cat([codes, torch.tensor([nothing], dtype=torch.uint8)])
     kind_codes = torch.cat([with_nothing.repeat(len(areas)), with_nothing[-1:]])
@@ -143,8 +167,13 @@ def _place(grid: torch.Tensor, areas: list[torch.Tensor], counts: list[torch.Ten
     return torch.where(placed != nothing, placed, grid)
 
 
-def random_grids(n: int, generator: torch.Generator, withheld: Sequence = DEFAULT_WITHHELD,
-                 p_element: float = 0.5, p_rooms: float = 0.5) -> torch.Tensor:
+def random_grids(
+    n: int,
+    generator: torch.Generator,
+    withheld: Sequence = DEFAULT_WITHHELD,
+    p_element: float = 0.5,
+    p_rooms: float = 0.5,
+) -> torch.Tensor:
     """``[n, 9, 9]`` uint8 cell codes of ``n`` random tasks (see the module docstring)."""
     withheld = as_combinations(withheld)
     present, with_rooms = draw_elements(n, generator, withheld, p_element, p_rooms)
@@ -170,8 +199,14 @@ def _assert_not_withheld(grid: torch.Tensor, combos: list[tuple]) -> None:
             raise RuntimeError(f"generated {int(holds_all.sum())} tasks holding {'+'.join(combo)}")
 
 
-def random_tasks(n: int, generator: torch.Generator, withheld: Sequence = DEFAULT_WITHHELD,
-                 p_element: float = 0.5, p_rooms: float = 0.5, prefix: str = "random") -> list[Task]:
+def random_tasks(
+    n: int,
+    generator: torch.Generator,
+    withheld: Sequence = DEFAULT_WITHHELD,
+    p_element: float = 0.5,
+    p_rooms: float = 0.5,
+    prefix: str = "random",
+) -> list[Task]:
     """``n`` random training tasks named ``f"{prefix}{i}"``; deterministic given ``generator``."""
     cells = random_grids(n, generator, withheld, p_element, p_rooms).numpy().tobytes()
     rows = zip(*[iter(cells)] * C.SIZE)  # bytes to tuples of 9 ints, in C: 10x faster than tolist()

@@ -172,9 +172,18 @@ STARTING_TASKS_ASCII = {
 }
 
 
-DEFAULT_STARTING = ("pick_and_drop", "kill_zombies", "kill_cows", "dig_to_trees", "dig_to_cows",
-                    "fruit_trees", "angels_kill_zombies", "avoid_zombies", "cows_not_angels",
-                    "dig_or_kill")
+DEFAULT_STARTING = (
+    "pick_and_drop",
+    "kill_zombies",
+    "kill_cows",
+    "dig_to_trees",
+    "dig_to_cows",
+    "fruit_trees",
+    "angels_kill_zombies",
+    "avoid_zombies",
+    "cows_not_angels",
+    "dig_or_kill",
+)
 
 
 ALL_ASCII = {**STARTING_TASKS_ASCII, **DEVELOPMENT_ASCII}
@@ -204,6 +213,5 @@ def starting_tasks(names=None) -> list[Task]:
     unknown = [name for name, task in zip(names, tasks) if task is None]
     if unknown or not names:
         known = list(ALL_ASCII) + list(TWIN_NAMES)
-        raise ValueError(f"curriculum.starting_tasks: unknown or no task names {unknown}; "
-                         f"known: {', '.join(known)}")
+        raise ValueError(f"curriculum.starting_tasks: unknown or no task names {unknown}; known: {', '.join(known)}")
     return tasks

@@ -100,7 +100,7 @@ def run_plan(rows, phases, final: int, kill: bool, envs: int, seed: int, rewards
             action = torch.where(drop >= 0, drop, action)
         world, reward = rules.step(world, action, rules.sample_draws(generator, envs), rewards, dynamics)
         total += reward
-    return total.mean().item(), (total.std() / envs ** 0.5).item()
+    return total.mean().item(), (total.std() / envs**0.5).item()
 
 
 def door_of(rows, mob: int) -> int | None:
@@ -138,13 +138,13 @@ def families(rows):
     return out
 
 
-def best_final_cell(rows, phases, kill: bool, envs: int, seed: int, rewards=Rewards(),
-                    dynamics=Dynamics()) -> tuple[int, dict]:
+def best_final_cell(
+    rows, phases, kill: bool, envs: int, seed: int, rewards=Rewards(), dynamics=Dynamics()
+) -> tuple[int, dict]:
     """The reachable final cell with the best mean trial reward, and every cell's (mean, s.e.)."""
     start = [i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == C.AGENT][0]
     _, reachable = walk_table(rows, {start})
-    scores = {cell: run_plan(rows, phases, cell, kill, envs, seed, rewards, dynamics)
-              for cell in sorted(reachable)}
+    scores = {cell: run_plan(rows, phases, cell, kill, envs, seed, rewards, dynamics) for cell in sorted(reachable)}
     return max(scores, key=lambda cell: scores[cell][0]), scores
 
 
@@ -155,8 +155,11 @@ def task_rewards(task, rewards: Rewards = Rewards()) -> Rewards:
     >>> task_rewards(starting_tasks(["free_the_angels_open_cursed"])[0]).zombie_killed_by_angel
     -4.0
     """
-    scaled = replace(rewards, fruit=rewards.fruit * task.fruit_scale,
-                     zombie_killed_by_angel=rewards.zombie_killed_by_angel * task.angel_kill_scale)
+    scaled = replace(
+        rewards,
+        fruit=rewards.fruit * task.fruit_scale,
+        zombie_killed_by_angel=rewards.zombie_killed_by_angel * task.angel_kill_scale,
+    )
     return Rewards(**{k: v * task.reward_scale for k, v in asdict(scaled).items()})
 
 

@@ -20,25 +20,10 @@ from obelisk.episode import play, thinking_env
 from obelisk.schema import ProbesConfig, ThinkingConfig
 from obelisk.tasks import test_task
 from obelisk.train.logging import postfix, trim_scalar_logs
-from obelisk.train.resume import settings
+from obelisk.train.resume import agent_optim_state, settings
 from obelisk.train.keep import CheckpointRule
 from obelisk.train.loss import make_loss, reduce_losses, standardize_per_task
 from obelisk.train.metrics import evaluation_metrics
-
-def agent_optim_state(state: dict, n_params: int) -> dict:
-    """An optimiser state with only the agent's ``n_params`` parameters.
-
-    Runs with ``agent.loss.reward_prediction_coeff`` (removed after ``5f0bc4c``, 2026-12-18)
-    optimised a reward head too; its parameters came after the agent's, in the one group.
-
-    >>> state = {"state": {0: "a", 1: "b", 2: "head"}, "param_groups": [{"lr": 1, "params": [0, 1, 2]}]}
-    >>> agent_optim_state(state, 2)
-    {'state': {0: 'a', 1: 'b'}, 'param_groups': [{'lr': 1, 'params': [0, 1]}]}
-    """
-    (group,) = state["param_groups"]
-    kept = group["params"][:n_params]
-    return {**state, "state": {k: v for k, v in state["state"].items() if k in kept},
-            "param_groups": [{**group, "params": kept}]}
 
 
 class AgentTrainer:
@@ -53,8 +38,7 @@ class AgentTrainer:
         probe = GridWorldEnv([test_task()])
         torch.manual_seed(int(cfg.seed))  # the initial weights
         build_agent = instantiate(cfg.agent.net, _partial_=True)  # sizes come from the specs
-        self.agent = build_agent(observation_spec=probe.observation_spec,
-                                 action_spec=probe.action_spec).to(self.device)
+        self.agent = build_agent(observation_spec=probe.observation_spec, action_spec=probe.action_spec).to(self.device)
         self.loss = make_loss(self.agent, cfg.agent.loss)
         self.optim = instantiate(cfg.agent.optim)(self.agent.parameters())
         if cfg.train.get("init_agent"):  # weights only: a fresh optimiser, pool and episode count
@@ -69,8 +53,10 @@ class AgentTrainer:
 
         loaded, _ = load_agent(path, probe.observation_spec, probe.action_spec)
         if agent_signature(loaded) != agent_signature(self.agent):
-            raise CheckpointError(f"train.init_agent={path} holds an agent of {agent_signature(loaded)}, "
-                                  f"the config builds {agent_signature(self.agent)}")
+            raise CheckpointError(
+                f"train.init_agent={path} holds an agent of {agent_signature(loaded)}, "
+                f"the config builds {agent_signature(self.agent)}"
+            )
         self.agent.load_state_dict(loaded.state_dict())
 
     # -- envs ----------------------------------------------------------------
@@ -84,13 +70,25 @@ class AgentTrainer:
 
     def _training_thinking(self, mode: str, blank: bool = False) -> ThinkingConfig:
         """Training thinks plainly: the real rewards, no probes; ``blank`` for the blank baseline."""
-        return dataclasses.replace(self.thinking, mode=mode, blank=blank, probes=ProbesConfig(),
-                                   rewards={k: None for k in self.thinking.rewards})
+        return dataclasses.replace(
+            self.thinking,
+            mode=mode,
+            blank=blank,
+            probes=ProbesConfig(),
+            rewards={k: None for k in self.thinking.rewards},
+        )
 
     def _thinking_env(self, tasks, seed: int, blank: bool = False, mode: str | None = None):
-        real = GridWorldEnv(tasks, self.pool.replicas, seed=seed, device=self.device,
-                            withheld=self.pool.guarded, max_steps=self.thinking.trial_steps,
-                            random_flip=self.pool.random_flip, **self.env_cfg)
+        real = GridWorldEnv(
+            tasks,
+            self.pool.replicas,
+            seed=seed,
+            device=self.device,
+            withheld=self.pool.guarded,
+            max_steps=self.thinking.trial_steps,
+            random_flip=self.pool.random_flip,
+            **self.env_cfg,
+        )
         thinking = self._training_thinking(mode or self._thinking_mode(self.episode), blank)
         return self.agent.wrap_env(thinking_env(real, thinking, seed))
 
@@ -108,8 +106,9 @@ class AgentTrainer:
     # -- one episode, one generation event -------------------------------------
     def train_episode(self) -> dict:
         keep_graph = self.cfg.agent.loss.gradient == "rollout"
-        rollout = self._play(self.pool.tasks_for(self.episode), self._episode_seed(self.episode),
-                             reuse=True, grad=keep_graph)
+        rollout = self._play(
+            self.pool.tasks_for(self.episode), self._episode_seed(self.episode), reuse=True, grad=keep_graph
+        )
         trial_return = rollout["next", "trial_return"][:, -1]
         if not bool(torch.isfinite(trial_return).all()):
             raise self._stopped("non-finite trial returns in the rollout")
@@ -122,28 +121,32 @@ class AgentTrainer:
         else:
             self.agent.embed_episodes(rollout)  # one fused LSTM pass: the same gradient
         self._write_advantage(rollout)
-        losses = reduce_losses(self.loss(rollout), rollout.shape[-1] - self.thinking.trial_steps,
-                               self.cfg.agent.loss.get("imagined_entropy_scale", 1.0))
+        losses = reduce_losses(
+            self.loss(rollout),
+            rollout.shape[-1] - self.thinking.trial_steps,
+            self.cfg.agent.loss.get("imagined_entropy_scale", 1.0),
+        )
         total = sum(value for key, value in losses.items() if key.startswith("loss_"))
         if not torch.isfinite(total):
             raise self._stopped(f"non-finite loss ({float(total.detach())})")
         self.optim.zero_grad()
         total.backward()
-        grad_norm = torch.nn.utils.clip_grad_norm_(self.agent.parameters(),
-                                                   self.cfg.agent.loss.max_grad_norm)
+        grad_norm = torch.nn.utils.clip_grad_norm_(self.agent.parameters(), self.cfg.agent.loss.max_grad_norm)
         if not torch.isfinite(grad_norm):  # clipping a nan gradient leaves nan: never step on it
             raise self._stopped(f"non-finite gradient norm ({float(grad_norm)})")
         self.optim.step()
         means = trial_return.mean(0).tolist()
         prefix = "train/warmup_" if warmup else "train/"
         metrics = {f"{prefix}trial{k + 1}_reward": v for k, v in enumerate(means)}
-        metrics.update({f"train/{k}": float(v.detach()) for k, v in losses.items()},
-                       **{"train/grad_norm": float(grad_norm)})
+        metrics.update(
+            {f"train/{k}": float(v.detach()) for k, v in losses.items()}, **{"train/grad_norm": float(grad_norm)}
+        )
         return metrics
 
     def _stopped(self, what: str) -> FloatingPointError:
-        return FloatingPointError(f"{what} at episode {self.episode}; stopped, the last good checkpoint "
-                                  f"{self.checkpoint_path} is kept")
+        return FloatingPointError(
+            f"{what} at episode {self.episode}; stopped, the last good checkpoint {self.checkpoint_path} is kept"
+        )
 
     def _loss_reward(self, rollout) -> torch.Tensor:
         """The reward the loss sees: the real trial's, plus ``imagined_reward_coeff`` times what the
@@ -162,8 +165,11 @@ class AgentTrainer:
         thousands of times larger than the policy's own (``scripts/advantage_graph.py``).
         """
         with torch.no_grad():
-            values = rollout.select("embed", ("next", "embed"), ("next", "reward"), ("next", "done"),
-                                    ("next", "terminated")).detach().clone()
+            values = (
+                rollout.select("embed", ("next", "embed"), ("next", "reward"), ("next", "done"), ("next", "terminated"))
+                .detach()
+                .clone()
+            )
             self.loss.value_estimator(values)
         advantage, target = values["advantage"], values["value_target"]
         if self.cfg.agent.loss.get("per_task_advantage", False):
@@ -185,40 +191,66 @@ class AgentTrainer:
         scores = self._score_tasks(candidates, stream=1)
         current = self._score_tasks(self.pool.tasks, stream=3) if self.pool.baseline == "blank" else None
         slots = self.pool.replace(current, candidates, scores, episode=self.episode)
-        return {"curriculum/replaced": len(slots), "curriculum/best_candidate": float(scores.max()),
-                "curriculum/pool_mean_score": float(torch.nan_to_num(self.pool.scores).mean())}
+        return {
+            "curriculum/replaced": len(slots),
+            "curriculum/best_candidate": float(scores.max()),
+            "curriculum/pool_mean_score": float(torch.nan_to_num(self.pool.scores).mean()),
+        }
 
     def evaluate(self) -> dict:
         """The benchmark's validation figures (``obelisk.train.metrics``), under ``eval/``."""
-        metrics = evaluation_metrics(self.agent, "eval", env_cfg=self.env_cfg,
-                                     thinking=self._training_thinking(self.thinking.train_mode),
-                                     n_envs=self.cfg.train.eval_envs,
-                                     seed=self._episode_seed(self.episode, stream=2), device=self.device,
-                                     fast=self.cfg.train.fast_rollout, families=list(self.cfg.benchmark.families),
-                                     map_seed=int(self.cfg.benchmark.map_seed))
+        metrics = evaluation_metrics(
+            self.agent,
+            "eval",
+            env_cfg=self.env_cfg,
+            thinking=self._training_thinking(self.thinking.train_mode),
+            n_envs=self.cfg.train.eval_envs,
+            seed=self._episode_seed(self.episode, stream=2),
+            device=self.device,
+            fast=self.cfg.train.fast_rollout,
+            families=list(self.cfg.benchmark.families),
+            map_seed=int(self.cfg.benchmark.map_seed),
+        )
         self.last_eval, self.last_eval_episode = metrics, self.episode
         metrics["eval/validation_score"] = self.keep.consider(self, metrics)
         return metrics
 
     # -- checkpoints -----------------------------------------------------------
     def signature(self) -> dict:
-        return {"hidden_size": self.agent.hidden_size, "egocentric_radius": self.agent.egocentric_radius,
-                "n_tasks": self.pool.n_tasks, "replicas": self.pool.replicas}
+        return {
+            "hidden_size": self.agent.hidden_size,
+            "egocentric_radius": self.agent.egocentric_radius,
+            "n_tasks": self.pool.n_tasks,
+            "replicas": self.pool.replicas,
+        }
 
     def save(self) -> None:
-        payload = {"episode": self.episode, "agent": self.agent.state_dict(),
-                   "optim": self.optim.state_dict(), "pool": self.pool.state_dict(), "keep": self.keep.state_dict(),
-                   "config": settings(self.cfg)}  # what a resume compares its settings with
-        save_checkpoint(self.checkpoint_path, payload, kind="agent_training", signature=self.signature(),
-                        may_be_nan=("pool",))  # unscored tasks have nan scores
+        payload = {
+            "episode": self.episode,
+            "agent": self.agent.state_dict(),
+            "optim": self.optim.state_dict(),
+            "pool": self.pool.state_dict(),
+            "keep": self.keep.state_dict(),
+            "config": settings(self.cfg),
+        }  # what a resume compares its settings with
+        save_checkpoint(
+            self.checkpoint_path, payload, kind="agent_training", signature=self.signature(), may_be_nan=("pool",)
+        )  # unscored tasks have nan scores
         self._write_pool_history()
 
     def _write_pool_history(self) -> None:
         """The pool's replacement history and current tasks, readable beside the checkpoint."""
         path = os.path.join(os.path.dirname(self.checkpoint_path), "curriculum.json")
         with open(path + ".tmp", "w") as f:
-            json.dump({"episode": self.episode, "history": self.pool.history,
-                       "tasks": {t.name: t.to_ascii() for t in self.pool.tasks}}, f, indent=1)
+            json.dump(
+                {
+                    "episode": self.episode,
+                    "history": self.pool.history,
+                    "tasks": {t.name: t.to_ascii() for t in self.pool.tasks},
+                },
+                f,
+                indent=1,
+            )
         os.replace(path + ".tmp", path)
 
     def load(self) -> None:

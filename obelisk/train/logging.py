@@ -58,8 +58,13 @@ def progress_bar(iterable=None, **kwargs) -> tqdm:
 
 
 # The training bar's figures (at most 5; the logger has the rest): key -> short name; {n}: the real trial.
-POSTFIX = {"train/trial1_reward": "t1", "train/trial{n}_reward": "t{n}", "eval/trial1_reward": "eval t1",
-           "eval/trial{n}_reward": "eval t{n}", "eval/thinking_value": "thinking"}
+POSTFIX = {
+    "train/trial1_reward": "t1",
+    "train/trial{n}_reward": "t{n}",
+    "eval/trial1_reward": "eval t1",
+    "eval/trial{n}_reward": "eval t{n}",
+    "eval/thinking_value": "thinking",
+}
 
 
 def postfix(metrics: dict) -> dict:
@@ -97,8 +102,7 @@ def _write_run_id(run_dir: str, run_id: str) -> None:
 class RunLogger:
     """Fan rows of metrics out to the configured TorchRL loggers, one row per step and call."""
 
-    def __init__(self, logger_cfg: dict, run_dir: str, config: dict, group: str, name: str,
-                 resume: bool = False):
+    def __init__(self, logger_cfg: dict, run_dir: str, config: dict, group: str, name: str, resume: bool = False):
         from torchrl.record.loggers import CSVLogger  # here: checking a config need not load TorchRL
 
         backend = logger_cfg["backend"]
@@ -173,13 +177,15 @@ class RunLogger:
 
             run = self.wandb.experiment
             run.summary.update(summary)
-            run.log({"evaluate/trials": wandb.Table(columns=columns, data=rows),
-                     "evaluate/trials_png": wandb.Image(image)})
+            run.log(
+                {"evaluate/trials": wandb.Table(columns=columns, data=rows), "evaluate/trials_png": wandb.Image(image)}
+            )
 
     def log_gif(self, key: str, path: str) -> None:
         """A GIF file as wandb media (other backends keep only the file in the run directory)."""
         if self.wandb is not None:
             import wandb
+
             self.wandb.experiment.log({key: wandb.Video(path, format="gif")})
 
     def close(self, failed: bool = False) -> None:
@@ -199,9 +205,16 @@ def _wandb_logger(logger_cfg: dict, run_dir: str, config: dict, group: str, name
 
     os.environ.setdefault("WANDB_SILENT", "true")
     run_id = _read_run_id(run_dir) if resume else None
-    logger = WandbLogger(exp_name=name, offline=logger_cfg.get("mode", "offline") != "online",
-                         save_dir=run_dir, id=run_id, project=logger_cfg.get("project", "obelisk"),
-                         group=group, config=config, log_env_packages=False,
-                         settings=wandb.Settings(x_transaction_log_flush_interval=WANDB_FLUSH_S))
+    logger = WandbLogger(
+        exp_name=name,
+        offline=logger_cfg.get("mode", "offline") != "online",
+        save_dir=run_dir,
+        id=run_id,
+        project=logger_cfg.get("project", "obelisk"),
+        group=group,
+        config=config,
+        log_env_packages=False,
+        settings=wandb.Settings(x_transaction_log_flush_interval=WANDB_FLUSH_S),
+    )
     _write_run_id(run_dir, logger.experiment.id)
     return logger

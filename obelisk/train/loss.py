@@ -28,8 +28,14 @@ def make_loss(agent, cfg) -> A2CLoss:
         raise ValueError(f"agent.loss.advantage={cfg['advantage']!r} is unknown; choose gae or mc")
     # Per-step losses where the imagined trials' entropy bonus is scaled (``reduce_losses``).
     reduction = None if cfg.get("imagined_entropy_scale", 1.0) == 1.0 else "none"
-    loss = A2CLoss(agent.actor, agent.critic, entropy_coeff=cfg["entropy_coeff"],
-                   critic_coeff=cfg["critic_coeff"], loss_critic_type="l2", reduction=reduction)
+    loss = A2CLoss(
+        agent.actor,
+        agent.critic,
+        entropy_coeff=cfg["entropy_coeff"],
+        critic_coeff=cfg["critic_coeff"],
+        loss_critic_type="l2",
+        reduction=reduction,
+    )
     params = {"gamma": cfg["gamma"]}
     if cfg["advantage"] == "gae":
         params["lmbda"] = cfg["lmbda"]

@@ -22,9 +22,18 @@ from obelisk.tasks.families.suite import FAMILIES, get_family
 VALIDATION = "validation"
 
 
-def evaluation_metrics(agent, prefix: str, env_cfg: dict, thinking: ThinkingConfig, n_envs: int, seed: int,
-                       device, fast: bool = True, families: Sequence[str] = tuple(FAMILIES),
-                       map_seed: int = 0) -> dict:
+def evaluation_metrics(
+    agent,
+    prefix: str,
+    env_cfg: dict,
+    thinking: ThinkingConfig,
+    n_envs: int,
+    seed: int,
+    device,
+    fast: bool = True,
+    families: Sequence[str] = tuple(FAMILIES),
+    map_seed: int = 0,
+) -> dict:
     """The figures above, ``n_envs`` envs per family spread over its validation maps.
 
     >>> from obelisk.agent.lstm import LSTMActorCritic
@@ -40,11 +49,21 @@ def evaluation_metrics(agent, prefix: str, env_cfg: dict, thinking: ThinkingConf
     for i, name in enumerate(families):
         family = get_family(name)
         tasks = [m.task for m in family.split(VALIDATION, map_seed)]
-        tasks = tasks[::-(-len(tasks) // n_envs)]  # fewer envs than maps: an even spread of them
+        tasks = tasks[:: -(-len(tasks) // n_envs)]  # fewer envs than maps: an even spread of them
 
         def run(blank: bool) -> dict:
-            return evaluate(agent, env_cfg, dataclasses.replace(thinking, blank=blank), n_envs, seed=seed,
-                            task=tasks, device=device, fast=fast, family=family)
+            return evaluate(
+                agent,
+                env_cfg,
+                dataclasses.replace(thinking, blank=blank),
+                n_envs,
+                seed=seed,
+                task=tasks,
+                device=device,
+                fast=fast,
+                family=family,
+            )
+
         result = run(blank=False)
         metrics[f"{prefix}/{name}_reward"] = result["trial_reward"][-1]
         metrics[f"{prefix}/{name}_solved"] = result["solved"]

@@ -58,12 +58,14 @@ def differences(old: dict, new: dict, defaults: dict | None = None) -> dict[str,
     {}
     """
     before, after, defaults = dict(_flat(old)), dict(_flat(new)), defaults or {}
-    added_at_default = {key for key in after.keys() - before.keys() if key in defaults
-                        and defaults[key] == after[key]}
-    return {key: (before.get(key, ABSENT), after.get(key, ABSENT))
-            for key in sorted(before.keys() | after.keys())
-            if not any(key == f or key.startswith(f + ".") for f in FREE)
-            and before.get(key, ABSENT) != after.get(key, ABSENT) and key not in added_at_default}
+    added_at_default = {key for key in after.keys() - before.keys() if key in defaults and defaults[key] == after[key]}
+    return {
+        key: (before.get(key, ABSENT), after.get(key, ABSENT))
+        for key in sorted(before.keys() | after.keys())
+        if not any(key == f or key.startswith(f + ".") for f in FREE)
+        and before.get(key, ABSENT) != after.get(key, ABSENT)
+        and key not in added_at_default
+    }
 
 
 def _listed(changes: dict) -> str:
@@ -77,8 +79,9 @@ def prepare(cfg: DictConfig) -> None:
             OmegaConf.save(OmegaConf.create(settings(cfg)), os.path.join(cfg.run_dir, "config_first.yaml"))
         return
     if cfg.stage not in TRAINING_STAGES:
-        raise ValueError(f"resume=true continues agent training (stage=train_agent or all); "
-                         f"stage={cfg.stage} has nothing to resume")
+        raise ValueError(
+            f"resume=true continues agent training (stage=train_agent or all); stage={cfg.stage} has nothing to resume"
+        )
     path = os.path.join(cfg.run_dir, CHECKPOINT)
     if not os.path.isfile(path):
         raise ValueError(f"resume=true, but run_dir={cfg.run_dir} holds no {CHECKPOINT} to resume")
@@ -91,18 +94,24 @@ def prepare(cfg: DictConfig) -> None:
     accept = cfg.get("resume_accept_changes", False)
     if payload.get("config") is None:
         if not accept:
-            raise ValueError(f"checkpoint {path} records no settings to compare this resume with; "
-                             "set resume_accept_changes=true to resume it with these")
+            raise ValueError(
+                f"checkpoint {path} records no settings to compare this resume with; "
+                "set resume_accept_changes=true to resume it with these"
+            )
         changes = {"(settings)": (ABSENT, "this run's")}
     else:
         changes = differences(payload["config"], settings(cfg), schema_defaults())
     if "agent.optim._target_" in changes:
         old, new = changes["agent.optim._target_"]
-        raise ValueError(f"resume: agent.optim._target_ {old!r} -> {new!r}: a resumed optimiser keeps its kind "
-                         "(start a new run with train.init_agent instead)")
+        raise ValueError(
+            f"resume: agent.optim._target_ {old!r} -> {new!r}: a resumed optimiser keeps its kind "
+            "(start a new run with train.init_agent instead)"
+        )
     if changes and not accept:
-        raise ValueError(f"resume: the settings differ from those {path} was written with: {_listed(changes)}; "
-                         "set resume_accept_changes=true to resume with the new ones")
+        raise ValueError(
+            f"resume: the settings differ from those {path} was written with: {_listed(changes)}; "
+            "set resume_accept_changes=true to resume with the new ones"
+        )
     _record(cfg.run_dir, int(payload["episode"]), changes)
 
 
@@ -116,3 +125,22 @@ def _record(run_dir: str, episode: int, changes: dict) -> None:
     with open(path + ".tmp", "w") as f:
         json.dump(resumes, f, indent=1, default=str)
     os.replace(path + ".tmp", path)
+
+
+def agent_optim_state(state: dict, n_params: int) -> dict:
+    """An optimiser state with only the agent's ``n_params`` parameters.
+
+    Runs with ``agent.loss.reward_prediction_coeff`` (removed after ``5f0bc4c``, 2026-12-18)
+    optimised a reward head too; its parameters came after the agent's, in the one group.
+
+    >>> state = {"state": {0: "a", 1: "b", 2: "head"}, "param_groups": [{"lr": 1, "params": [0, 1, 2]}]}
+    >>> agent_optim_state(state, 2)
+    {'state': {0: 'a', 1: 'b'}, 'param_groups': [{'lr': 1, 'params': [0, 1]}]}
+    """
+    (group,) = state["param_groups"]
+    kept = group["params"][:n_params]
+    return {
+        **state,
+        "state": {k: v for k, v in state["state"].items() if k in kept},
+        "param_groups": [{**group, "params": kept}],
+    }

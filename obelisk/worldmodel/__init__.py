@@ -12,6 +12,18 @@ from obelisk.worldmodel.env import WorldModelEnv
 from obelisk.worldmodel.nets import WorldModel, bits_to_index, index_to_bits
 from obelisk.worldmodel.train import evaluate_worldmodel, train_autoencoder, train_predictor
 
-__all__ = ["EncodedEnv", "TrialData", "WorldModel", "WorldModelEnv", "bits_to_index",
-           "check_no_withheld", "collect_transitions", "evaluate_worldmodel", "index_to_bits",
-           "load_worldmodel", "save_worldmodel", "train_autoencoder", "train_predictor"]
+__all__ = [
+    "EncodedEnv",
+    "TrialData",
+    "WorldModel",
+    "WorldModelEnv",
+    "bits_to_index",
+    "check_no_withheld",
+    "collect_transitions",
+    "evaluate_worldmodel",
+    "index_to_bits",
+    "load_worldmodel",
+    "save_worldmodel",
+    "train_autoencoder",
+    "train_predictor",
+]

@@ -81,13 +81,13 @@ def grid(planes: torch.Tensor) -> torch.Tensor:
 def neighbour_weights(planes: torch.Tensor) -> torch.Tensor:
     """``[..., 5, 9, 9]`` from ``[..., 81]``: each cell's value at each of its five steps' cells (0 off the grid)."""
     n, padded = C.SIZE, torch.nn.functional.pad(grid(planes), (1, 1, 1, 1))
-    return torch.stack([padded[..., 1 + dr:1 + dr + n, 1 + dc:1 + dc + n] for dr, dc in STEPS], -3)
+    return torch.stack([padded[..., 1 + dr : 1 + dr + n, 1 + dc : 1 + dc + n] for dr, dc in STEPS], -3)
 
 
 def shifted(cells: torch.Tensor, dr: int, dc: int) -> torch.Tensor:
     """``[..., 9, 9]`` with each cell's value carried to the cell ``(dr, dc)`` away (off the grid: lost)."""
     n, out = C.SIZE, cells.new_zeros(*cells.shape[:-2], C.SIZE + 2, C.SIZE + 2)
-    out[..., 1 + dr:1 + dr + n, 1 + dc:1 + dc + n] = cells
+    out[..., 1 + dr : 1 + dr + n, 1 + dc : 1 + dc + n] = cells
     return out[..., 1:-1, 1:-1]
 
 
@@ -107,7 +107,7 @@ def take_moves(prev_obs: torch.Tensor, logits: torch.Tensor, generator: torch.Ge
     choice = draw_steps(torch.stack([torch.sigmoid(logits[:, p]) for p in planes], 1), generator)
     wishes = [was * (choice == k) for k in range(1, len(STEPS))]
     arrivals = sum(shifted(w, *STEPS[k + 1]).sum(1) for k, w in enumerate(wishes))
-    occupied = grid(prev_obs[:, :C.N_PLANES * C.N_CELLS].view(-1, C.N_PLANES, C.N_CELLS).amax(1))
+    occupied = grid(prev_obs[:, : C.N_PLANES * C.N_CELLS].view(-1, C.N_PLANES, C.N_CELLS).amax(1))
     free = ((arrivals == 1) & (occupied == 0)).float()  # into cells empty before, wanted by one
     now = was * (choice == 0)
     for k, wish in enumerate(wishes):
@@ -118,8 +118,9 @@ def take_moves(prev_obs: torch.Tensor, logits: torch.Tensor, generator: torch.Ge
     return obs
 
 
-def binarise(how: str, prev_obs: torch.Tensor, logits: torch.Tensor,
-             generator: torch.Generator | None = None) -> torch.Tensor:
+def binarise(
+    how: str, prev_obs: torch.Tensor, logits: torch.Tensor, generator: torch.Generator | None = None
+) -> torch.Tensor:
     """The next binary observation from D's ``logits``, by the method ``how`` (``BINARISATIONS``)."""
     if how == "threshold":
         return threshold(logits)

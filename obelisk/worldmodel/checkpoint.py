@@ -24,8 +24,12 @@ FORMAT = "obelisk-worldmodel/1"
 
 def save_worldmodel(path: str, model: WorldModel, meta: Mapping | None = None) -> None:
     """Write ``model`` (sizes and weights) and ``meta`` (plain values: a manifest) to ``path``."""
-    payload = {"format": FORMAT, "sizes": dict(model.sizes), "meta": dict(meta or {}),
-               "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()}}
+    payload = {
+        "format": FORMAT,
+        "sizes": dict(model.sizes),
+        "meta": dict(meta or {}),
+        "state_dict": {k: v.detach().cpu() for k, v in model.state_dict().items()},
+    }
     atomic_save(payload, path)
 
 
@@ -34,8 +38,7 @@ def _one_line(error: BaseException) -> str:
     return f"{type(error).__name__}: {text[0]}" if text else type(error).__name__
 
 
-def load_worldmodel(path: str, sizes: Mapping | None = None,
-                    map_location="cpu") -> tuple[WorldModel, dict]:
+def load_worldmodel(path: str, sizes: Mapping | None = None, map_location="cpu") -> tuple[WorldModel, dict]:
     """``(model, meta)`` from ``path``; ``sizes`` (e.g. the config's) must match the file's.
 
     Raises a one-line ValueError naming ``path`` when the file is truncated, corrupt, of
@@ -47,8 +50,7 @@ def load_worldmodel(path: str, sizes: Mapping | None = None,
     stored = {"decoder_kernel": 0, **payload["sizes"]}  # files before commit 3fc1563 (2026-12-17) have none
     wrong = {k: (stored.get(k), v) for k, v in (sizes or {}).items() if stored.get(k) != v}
     if wrong:
-        detail = ", ".join(f"{k}={got} in the file but {want} in the config"
-                           for k, (got, want) in wrong.items())
+        detail = ", ".join(f"{k}={got} in the file but {want} in the config" for k, (got, want) in wrong.items())
         raise ValueError(f"{path}: world-model sizes do not match the config: {detail}")
     model = WorldModel(**stored)
     try:

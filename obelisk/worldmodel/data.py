@@ -57,13 +57,16 @@ class TrialData:
     def transitions(self, trial_index: torch.Tensor, step_index: torch.Tensor, device=None):
         """Float ``(s_t, a_t, r_t, s_t+1)`` for the given (trial, step) pairs, on ``device``."""
         pick = lambda x: x[trial_index, step_index].to(device)  # noqa: E731
-        return (pick(self.obs).float(), pick(self.action), pick(self.reward),
-                self.obs[trial_index, step_index + 1].to(device).float())
+        return (
+            pick(self.obs).float(),
+            pick(self.action),
+            pick(self.reward),
+            self.obs[trial_index, step_index + 1].to(device).float(),
+        )
 
     def trials(self, index: torch.Tensor, device=None):
         """Float sequences ``(obs [b, L+1, 816], action [b, L], reward [b, L])`` of whole trials."""
-        return (self.obs[index].to(device).float(), self.action[index].to(device),
-                self.reward[index].to(device))
+        return (self.obs[index].to(device).float(), self.action[index].to(device), self.reward[index].to(device))
 
     def subset(self, index) -> "TrialData":
         return TrialData(*(getattr(self, f.name)[index] for f in fields(self)))
@@ -78,8 +81,7 @@ class TrialData:
 
 def elements_present(binary_obs: torch.Tensor) -> dict[str, torch.Tensor]:
     """``{element name: [B] bool}`` from binary observations (grid planes and carried block)."""
-    planes = binary_obs[..., :C.N_PLANES * C.N_CELLS].reshape(*binary_obs.shape[:-1], C.N_PLANES,
-                                                              C.N_CELLS) > 0.5
+    planes = binary_obs[..., : C.N_PLANES * C.N_CELLS].reshape(*binary_obs.shape[:-1], C.N_PLANES, C.N_CELLS) > 0.5
     present = {name: planes[..., code - 1, :].any(-1) for code, name in C.NAMES.items()}
     carried = binary_obs[..., C.CARRIED_SLICE] > 0.5
     for i, code in enumerate(C.BLOCKS):
@@ -99,33 +101,42 @@ def check_no_withheld(start_obs: torch.Tensor, withheld) -> None:
         if all_there.any():
             raise WithheldTaskError(
                 f"{int(all_there.sum())} trial start(s) in the world-model data contain the withheld "
-                f"combination {'+'.join(combo)}; training data must not")
+                f"combination {'+'.join(combo)}; training data must not"
+            )
 
 
 def _split_trials(roll, trial_steps: int, drop_last_step: bool, reward_key):
     """``[B, T]`` rollout -> per-trial obs/action/reward ``[B * T / L, ...]`` (time-major trials)."""
     batch, steps = roll.batch_size
     if steps % trial_steps:
-        raise ValueError(f"a rollout of {steps} steps is not a whole number of "
-                         f"{trial_steps}-step trials")
+        raise ValueError(f"a rollout of {steps} steps is not a whole number of {trial_steps}-step trials")
     n = steps // trial_steps
     split = lambda x: x.reshape(batch, n, trial_steps, *x.shape[2:])  # noqa: E731
     obs, nxt = split(roll["binary_obs"]), split(roll["next", "binary_obs"])
     action, reward = split(roll["action"].to(torch.uint8).argmax(-1)), split(roll[reward_key])
     if not torch.equal(nxt[:, :, :-1], obs[:, :, 1:]):
-        raise ValueError("the env was reset inside a trial (next binary_obs differs from the "
-                         "following step's): trial_steps does not match the env's trials")
+        raise ValueError(
+            "the env was reset inside a trial (next binary_obs differs from the "
+            "following step's): trial_steps does not match the env's trials"
+        )
     last = trial_steps - 1 if drop_last_step else trial_steps
-    states = torch.cat([obs[:, :, :last], nxt[:, :, last - 1:last]], dim=2)
+    states = torch.cat([obs[:, :, :last], nxt[:, :, last - 1 : last]], dim=2)
     flat = lambda x: x.reshape(batch * n, *x.shape[2:])  # noqa: E731
     return (flat(states > 0.5), flat(action[:, :, :last]), flat(reward[:, :, :last, 0].float()), n)
 
 
 @torch.no_grad()
-def collect_transitions(env, policy: TensorDictModuleBase | None, n_episodes: int, *,
-                        withheld: Sequence[str] | None, episode_steps: int | None = None,
-                        trial_steps: int | None = None, drop_last_step: bool = False,
-                        reward_key=("next", "reward")) -> TrialData:
+def collect_transitions(
+    env,
+    policy: TensorDictModuleBase | None,
+    n_episodes: int,
+    *,
+    withheld: Sequence[str] | None,
+    episode_steps: int | None = None,
+    trial_steps: int | None = None,
+    drop_last_step: bool = False,
+    reward_key=("next", "reward"),
+) -> TrialData:
     """Play at least ``n_episodes`` episodes (whole env batches) and keep exactly ``n_episodes``.
 
     Args:
@@ -144,8 +155,7 @@ def collect_transitions(env, policy: TensorDictModuleBase | None, n_episodes: in
     parts, done = [], 0
     while done < n_episodes:
         roll = env.rollout(episode_steps, policy, auto_reset=True, break_when_any_done=False)
-        obs, action, reward, per_episode = _split_trials(roll, trial_steps, drop_last_step,
-                                                            reward_key)
+        obs, action, reward, per_episode = _split_trials(roll, trial_steps, drop_last_step, reward_key)
         check_no_withheld(obs[:, 0].float(), withheld)  # every batch, on the data itself
         episode = torch.arange(done, done + batch).repeat_interleave(per_episode)
         rank = torch.arange(per_episode).repeat(batch)

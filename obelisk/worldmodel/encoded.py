@@ -38,11 +38,11 @@ class EncodedEnv(EnvBase):
 
     batch_locked = True
 
-    def __init__(self, simulator: GridWorldEnv, model: WorldModel, decoded_reward: bool = True,
-                 binarise: str = "threshold"):
+    def __init__(
+        self, simulator: GridWorldEnv, model: WorldModel, decoded_reward: bool = True, binarise: str = "threshold"
+    ):
         if binarise not in BINARISATIONS:
-            raise ValueError(f"thinking.binarise={binarise!r} is unknown; "
-                             f"choose one of {', '.join(BINARISATIONS)}")
+            raise ValueError(f"thinking.binarise={binarise!r} is unknown; choose one of {', '.join(BINARISATIONS)}")
         super().__init__(device=simulator.device, batch_size=simulator.batch_size)
         self.binarise, self.rng = binarise, randomness.make_generator(simulator.device, 0)
         copy_specs(self, simulator)
@@ -81,15 +81,14 @@ class EncodedEnv(EnvBase):
         nxt = self.simulator.step(tensordict.select("action"))["next"]
         action = tensordict["action"].to(torch.uint8).argmax(-1)
         true_reward = nxt["reward"].view(-1)
-        obs_logits, reward, _ = self.model.autoencode(self._true_obs, action, true_reward,
-                                                      nxt["binary_obs"])
+        obs_logits, reward, _ = self.model.autoencode(self._true_obs, action, true_reward, nxt["binary_obs"])
         shown = binarise(self.binarise, self._true_obs, obs_logits, self.rng)
         self._true_obs = nxt["binary_obs"].clone()
         reward = reward.clamp(-10.0, 10.0) if self.decoded_reward else true_reward
         out = nxt.select(*self.observation_spec.keys(), *self.full_done_spec.keys()).clone()
         obs = out["observation"]
-        obs[:, :C.BINARY_SIZE] = shown
+        obs[:, : C.BINARY_SIZE] = shown
         obs[:, C.PREV_REWARD] = reward
-        out["binary_obs"] = obs[:, :C.BINARY_SIZE]
+        out["binary_obs"] = obs[:, : C.BINARY_SIZE]
         out["reward"] = reward.view(-1, 1)
         return out

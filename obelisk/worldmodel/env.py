@@ -73,14 +73,19 @@ class WorldModelEnv(EnvBase):
 
     batch_locked = True
 
-    def __init__(self, model: WorldModel, like: GridWorldEnv, seed: int = 0,
-                 default_start: TensorDictBase | None = None, binarise: str = "threshold"):
+    def __init__(
+        self,
+        model: WorldModel,
+        like: GridWorldEnv,
+        seed: int = 0,
+        default_start: TensorDictBase | None = None,
+        binarise: str = "threshold",
+    ):
         super().__init__(device=like.device, batch_size=like.batch_size)
         copy_specs(self, like)
         self.model = model.to(self.device).eval()
         if binarise not in BINARISATIONS:
-            raise ValueError(f"thinking.binarise={binarise!r} is unknown; "
-                             f"choose one of {', '.join(BINARISATIONS)}")
+            raise ValueError(f"thinking.binarise={binarise!r} is unknown; choose one of {', '.join(BINARISATIONS)}")
         self.max_steps, self.binarise = like.max_steps, binarise
         start = like.initial_state() if default_start is None else default_start
         self.default_start = start.clone().to(self.device)
@@ -121,12 +126,21 @@ class WorldModelEnv(EnvBase):
         self._obs = masked(mask, true_obs, self._obs)
         self._t = masked(mask, torch.zeros_like(self._t), self._t)
         self._state = tuple(masked(mask, torch.zeros_like(s), s, dim=1) for s in self._state)
-        self._start = TensorDict({k: masked(mask, v, self._start[k]) for k, v in start.items()},
-                                 batch_size=self.batch_size, device=self.device)
+        self._start = TensorDict(
+            {k: masked(mask, v, self._start[k]) for k, v in start.items()},
+            batch_size=self.batch_size,
+            device=self.device,
+        )
         batch = self.batch_size[0]
         zeros = torch.zeros(batch, device=self.device)
-        return env_output(self._obs, zeros, torch.zeros(batch, dtype=torch.long, device=self.device),
-                          self._t, self.max_steps, with_reward=False)
+        return env_output(
+            self._obs,
+            zeros,
+            torch.zeros(batch, dtype=torch.long, device=self.device),
+            self._t,
+            self.max_steps,
+            with_reward=False,
+        )
 
     def _draw_latent(self, logits: torch.Tensor) -> torch.Tensor:
         """``[B]`` latent indices drawn from P's ``[B, 4096]`` logits, at temperature 1 (the paper)."""

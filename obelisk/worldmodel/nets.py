@@ -73,10 +73,8 @@ class ResidualBlock(nn.Module):
 
     def __init__(self, in_features: int, hidden: int):
         super().__init__()
-        self.inner = nn.Sequential(nn.Linear(in_features, hidden), nn.ReLU(),
-                                   nn.Linear(hidden, hidden))
-        self.skip = nn.Identity() if in_features == hidden else nn.Linear(in_features, hidden,
-                                                                         bias=False)
+        self.inner = nn.Sequential(nn.Linear(in_features, hidden), nn.ReLU(), nn.Linear(hidden, hidden))
+        self.skip = nn.Identity() if in_features == hidden else nn.Linear(in_features, hidden, bias=False)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return self.skip(x) + self.inner(x)
@@ -94,8 +92,9 @@ class TransitionEncoder(nn.Module):
     The batch norm uses batch statistics in ``train()`` mode and running ones in ``eval()``.
     """
 
-    def __init__(self, obs_size: int = C.BINARY_SIZE, n_actions: int = C.N_ACTIONS,
-                 hidden: int = 800, latent_bits: int = 12):
+    def __init__(
+        self, obs_size: int = C.BINARY_SIZE, n_actions: int = C.N_ACTIONS, hidden: int = 800, latent_bits: int = 12
+    ):
         super().__init__()
         self.body = residual_stack(3 * obs_size + n_actions + 1, hidden)
         self.bottleneck = nn.Linear(hidden, latent_bits)
@@ -117,8 +116,14 @@ class TransitionEncoder(nn.Module):
 class Decoder(nn.Module):
     """D(s_t, a_t, l) -> (next binary obs logits ``[B, obs_size]``, reward ``[B]``)."""
 
-    def __init__(self, obs_size: int = C.BINARY_SIZE, n_actions: int = C.N_ACTIONS,
-                 hidden: int = 800, latent_bits: int = 12, kernel: int = 0):
+    def __init__(
+        self,
+        obs_size: int = C.BINARY_SIZE,
+        n_actions: int = C.N_ACTIONS,
+        hidden: int = 800,
+        latent_bits: int = 12,
+        kernel: int = 0,
+    ):
         super().__init__()
         self.obs_size = obs_size
         self.body = residual_stack(obs_size + n_actions + latent_bits, hidden)
@@ -133,7 +138,7 @@ class Decoder(nn.Module):
 
     def forward(self, obs, action, latent):
         out = self.head(self.body(torch.cat([obs, action, latent], dim=-1)))
-        obs_logits = out[..., :self.obs_size] + self.copy_gain * (2 * obs - 1)
+        obs_logits = out[..., : self.obs_size] + self.copy_gain * (2 * obs - 1)
         if self.local is not None:
             n, lead = C.N_PLANES * C.N_CELLS, obs.shape[:-1]
             planes = obs[..., :n].reshape(-1, C.N_PLANES, C.SIZE, C.SIZE)
@@ -149,13 +154,13 @@ class NextLatentPredictor(nn.Module):
     ``(h, c)`` (each ``[1, B, hidden]``; None = zeros, a trial start).
     """
 
-    def __init__(self, obs_size: int = C.BINARY_SIZE, n_actions: int = C.N_ACTIONS,
-                 hidden: int = 500, latent_bits: int = 12):
+    def __init__(
+        self, obs_size: int = C.BINARY_SIZE, n_actions: int = C.N_ACTIONS, hidden: int = 500, latent_bits: int = 12
+    ):
         super().__init__()
         self.body = residual_stack(obs_size + n_actions, hidden)
         self.lstm = nn.LSTM(hidden, hidden, batch_first=True)
-        self.head = nn.Sequential(nn.Linear(hidden, hidden), nn.ReLU(),
-                                  nn.Linear(hidden, 2 ** latent_bits))
+        self.head = nn.Sequential(nn.Linear(hidden, hidden), nn.ReLU(), nn.Linear(hidden, 2**latent_bits))
 
     def forward(self, obs, action, state=None):
         features, state = self.lstm(self.body(torch.cat([obs, action], dim=-1)), state)
@@ -165,13 +170,24 @@ class NextLatentPredictor(nn.Module):
 class WorldModel(nn.Module):
     """E, D and P together, built from the sizes of ``conf/worldmodel`` (``sizes`` gives them back)."""
 
-    def __init__(self, hidden_autoencoder: int = 800, hidden_predictor: int = 500,
-                 latent_bits: int = 12, obs_size: int = C.BINARY_SIZE,
-                 n_actions: int = C.N_ACTIONS, decoder_kernel: int = 0):
+    def __init__(
+        self,
+        hidden_autoencoder: int = 800,
+        hidden_predictor: int = 500,
+        latent_bits: int = 12,
+        obs_size: int = C.BINARY_SIZE,
+        n_actions: int = C.N_ACTIONS,
+        decoder_kernel: int = 0,
+    ):
         super().__init__()
-        self.sizes = dict(hidden_autoencoder=hidden_autoencoder, hidden_predictor=hidden_predictor,
-                          latent_bits=latent_bits, obs_size=obs_size, n_actions=n_actions,
-                          decoder_kernel=decoder_kernel)
+        self.sizes = dict(
+            hidden_autoencoder=hidden_autoencoder,
+            hidden_predictor=hidden_predictor,
+            latent_bits=latent_bits,
+            obs_size=obs_size,
+            n_actions=n_actions,
+            decoder_kernel=decoder_kernel,
+        )
         shape = dict(obs_size=obs_size, n_actions=n_actions, latent_bits=latent_bits)
         self.encoder = TransitionEncoder(hidden=hidden_autoencoder, **shape)
         self.decoder = Decoder(hidden=hidden_autoencoder, kernel=decoder_kernel, **shape)

@@ -43,10 +43,7 @@ def _device(model: torch.nn.Module) -> torch.device:
 
 def _steps(steps: int, progress, desc: str):
     """``1..steps``, through the progress bar factory when one is given."""
-    return range(1, steps + 1) if progress is None else progress(range(1, steps + 1), desc=desc,
-                                                                  unit="step")
-
-
+    return range(1, steps + 1) if progress is None else progress(range(1, steps + 1), desc=desc, unit="step")
 
 
 def _check_finite(step: int, stage: str, **values: torch.Tensor) -> None:
@@ -55,12 +52,15 @@ def _check_finite(step: int, stage: str, **values: torch.Tensor) -> None:
     once in the weights, reaches."""
     for name, value in values.items():
         if not torch.isfinite(value):
-            raise FloatingPointError(f"world model {stage}: {name} is {float(value)} at step {step}; stopped, "
-                                     "no world model written (lower worldmodel.*.lr)")
+            raise FloatingPointError(
+                f"world model {stage}: {name} is {float(value)} at step {step}; stopped, "
+                "no world model written (lower worldmodel.*.lr)"
+            )
 
 
-def autoencoder_loss(model: WorldModel, obs, action, reward, next_obs, reward_weight: float = 1.0,
-                     obs_loss: str = "mse"):
+def autoencoder_loss(
+    model: WorldModel, obs, action, reward, next_obs, reward_weight: float = 1.0, obs_loss: str = "mse"
+):
     """``(loss, {"obs_mse", "reward_mse"})`` of D(s, a, E(s, a, r, s')) on a batch (see top); the parts
     are detached 0-dim tensors, read only when logged (``.item()`` at every step would wait for a GPU)."""
     obs_logits, reward_hat, _ = model.autoencode(obs, action, reward, next_obs)
@@ -70,10 +70,19 @@ def autoencoder_loss(model: WorldModel, obs, action, reward, next_obs, reward_we
     return fit + reward_weight * reward_mse, {"obs_mse": obs_mse.detach(), "reward_mse": reward_mse.detach()}
 
 
-def train_autoencoder(model: WorldModel, data: TrialData, steps: int, lr: float, batch_size: int,
-                      reward_weight: float = 1.0, seed: int = 0, log_every: int = 0,
-                      log: LogFn | None = None, progress: Callable[..., tqdm] | None = None,
-                      obs_loss: str = "mse") -> list[dict]:
+def train_autoencoder(
+    model: WorldModel,
+    data: TrialData,
+    steps: int,
+    lr: float,
+    batch_size: int,
+    reward_weight: float = 1.0,
+    seed: int = 0,
+    log_every: int = 0,
+    log: LogFn | None = None,
+    progress: Callable[..., tqdm] | None = None,
+    obs_loss: str = "mse",
+) -> list[dict]:
     """Adam on E and D over uniformly drawn transitions. Returns the logged losses.
 
     ``progress``: a tqdm-like factory (``obelisk.train.logging.progress_bar``) to show the steps.
@@ -111,17 +120,25 @@ def latent_targets(model: WorldModel, data: TrialData, chunk_trials: int = 256) 
     model.encoder.eval()
     out = []
     for start in range(0, len(data), chunk_trials):
-        obs, action, reward = data.trials(torch.arange(start, min(start + chunk_trials, len(data))),
-                                          _device(model))
+        obs, action, reward = data.trials(torch.arange(start, min(start + chunk_trials, len(data))), _device(model))
         out.append(model.latent_index(obs[:, :-1], action, reward, obs[:, 1:]).to(data.obs.device))
     model.encoder.train(was_training)
     return torch.cat(out)
 
 
-def train_predictor(model: WorldModel, data: TrialData, steps: int, lr: float, batch_size: int,
-                    grad_clip: float = 1.0, seed: int = 0, log_every: int = 0,
-                    log: LogFn | None = None, targets: torch.Tensor | None = None,
-                    progress: Callable[..., tqdm] | None = None) -> list[dict]:
+def train_predictor(
+    model: WorldModel,
+    data: TrialData,
+    steps: int,
+    lr: float,
+    batch_size: int,
+    grad_clip: float = 1.0,
+    seed: int = 0,
+    log_every: int = 0,
+    log: LogFn | None = None,
+    targets: torch.Tensor | None = None,
+    progress: Callable[..., tqdm] | None = None,
+) -> list[dict]:
     """Adam on P alone, on ``batch_size`` whole trials a step, against E's latents."""
     device = _device(model)
     targets = latent_targets(model, data) if targets is None else targets
@@ -150,7 +167,7 @@ def train_predictor(model: WorldModel, data: TrialData, steps: int, lr: float, b
 
 def mob_bits(obs: torch.Tensor) -> float:
     """How many zombie, cow and angel bits binary observations hold, in all."""
-    return sum(obs[..., (code - 1) * C.N_CELLS:code * C.N_CELLS].sum().item() for code in C.MOBS)
+    return sum(obs[..., (code - 1) * C.N_CELLS : code * C.N_CELLS].sum().item() for code in C.MOBS)
 
 
 def mob_steps(obs: torch.Tensor, next_obs: torch.Tensor, next_probs: torch.Tensor) -> tuple[float, float]:
@@ -176,16 +193,22 @@ def _chunk_sums(model: WorldModel, obs, action, reward) -> dict:
     top1 = logits.argmax(-1)
     predicted_obs, _ = model.decode_index(s, action, top1)
     moved, step_mass = mob_steps(s, s_next, torch.sigmoid(obs_logits))
-    return {"mobs_before": mob_bits(s), "mobs_moved": moved, "mob_step_mass": step_mass,
-            "bit_errors": wrong.sum().item(), "exact": (~wrong.any(-1)).sum().item(),
-            "mobs_true": mob_bits(s_next), "mobs_decoded": mob_bits((obs_logits > 0).float()),
-            "mobs_predicted": mob_bits(predicted_obs),
-            "reward_abs": (reward_hat.clamp(-10.0, 10.0) - reward).abs().sum().item(),
-            "copy_errors": (s != s_next).sum().item(),
-            "ce": F.cross_entropy(logits.flatten(0, 1), target.flatten(), reduction="sum").item(),
-            "top1": (top1 == target).sum().item(),
-            "predicted_bit_errors": (predicted_obs != s_next).sum().item(),
-            "latents": torch.unique(target)}
+    return {
+        "mobs_before": mob_bits(s),
+        "mobs_moved": moved,
+        "mob_step_mass": step_mass,
+        "bit_errors": wrong.sum().item(),
+        "exact": (~wrong.any(-1)).sum().item(),
+        "mobs_true": mob_bits(s_next),
+        "mobs_decoded": mob_bits((obs_logits > 0).float()),
+        "mobs_predicted": mob_bits(predicted_obs),
+        "reward_abs": (reward_hat.clamp(-10.0, 10.0) - reward).abs().sum().item(),
+        "copy_errors": (s != s_next).sum().item(),
+        "ce": F.cross_entropy(logits.flatten(0, 1), target.flatten(), reduction="sum").item(),
+        "top1": (top1 == target).sum().item(),
+        "predicted_bit_errors": (predicted_obs != s_next).sum().item(),
+        "latents": torch.unique(target),
+    }
 
 
 @torch.no_grad()
@@ -215,14 +238,18 @@ def evaluate_worldmodel(model: WorldModel, data: TrialData, chunk_trials: int = 
     n, bits = data.n_transitions, data.obs.shape[-1]
     model.train(was_training)
     ce = totals["ce"] / n
-    return {"bit_error_rate": totals["bit_errors"] / (n * bits), "exact_match": totals["exact"] / n,
-            "reward_mae": totals["reward_abs"] / n,
-            "baseline_copy_bit_error_rate": totals["copy_errors"] / (n * bits),
-            "predictor_cross_entropy": ce, "predictor_top1": totals["top1"] / n,
-            "predictor_perplexity": math.exp(min(ce, 50.0)),
-            "predicted_bit_error_rate": totals["predicted_bit_errors"] / (n * bits),
-            "latents_used": int(torch.unique(torch.cat(latents)).numel()),
-            "mobs_kept": totals["mobs_decoded"] / max(totals["mobs_true"], 1.0),
-            "predicted_mobs_kept": totals["mobs_predicted"] / max(totals["mobs_true"], 1.0),
-            "mobs_moved": totals["mobs_moved"] / max(totals["mobs_before"], 1.0),
-            "mob_step_mass": totals["mob_step_mass"] / max(totals["mobs_before"], 1.0)}
+    return {
+        "bit_error_rate": totals["bit_errors"] / (n * bits),
+        "exact_match": totals["exact"] / n,
+        "reward_mae": totals["reward_abs"] / n,
+        "baseline_copy_bit_error_rate": totals["copy_errors"] / (n * bits),
+        "predictor_cross_entropy": ce,
+        "predictor_top1": totals["top1"] / n,
+        "predictor_perplexity": math.exp(min(ce, 50.0)),
+        "predicted_bit_error_rate": totals["predicted_bit_errors"] / (n * bits),
+        "latents_used": int(torch.unique(torch.cat(latents)).numel()),
+        "mobs_kept": totals["mobs_decoded"] / max(totals["mobs_true"], 1.0),
+        "predicted_mobs_kept": totals["mobs_predicted"] / max(totals["mobs_true"], 1.0),
+        "mobs_moved": totals["mobs_moved"] / max(totals["mobs_before"], 1.0),
+        "mob_step_mass": totals["mob_step_mass"] / max(totals["mobs_before"], 1.0),
+    }

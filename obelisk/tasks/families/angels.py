@@ -26,7 +26,9 @@ from obelisk.env import cells as C
 ZONES = {"a": ("A", 6, 8), "c": ("C", 1, 1), "z": ("Z", 4, 4), "s": ("@", 1, 1), "k": ("X", 1, 1)}
 
 VALIDATION = (
-    Layout("three_rows", """
+    Layout(
+        "three_rows",
+        """
         aaaaaa#cc
         aaaaaa#cc
         aaaaaa#D#
@@ -36,8 +38,12 @@ VALIDATION = (
         ...kkk...
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
-    Layout("corner_big", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "corner_big",
+        """
         aaaa###cc
         aaaa###cc
         aaaa###D#
@@ -47,8 +53,12 @@ VALIDATION = (
         ...kkk...
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
-    Layout("pillars", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "pillars",
+        """
         c#aaaaaaa
         c#aaaaaaa
         D###D####
@@ -58,8 +68,12 @@ VALIDATION = (
         zzzzzzzzz
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
-    Layout("band_right_closet", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "band_right_closet",
+        """
         aaaaaaa#c
         aaaaaaa#c
         ###D####D
@@ -69,10 +83,14 @@ VALIDATION = (
         zzzzzzzzz
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
+    """,
+        ZONES,
+    ),
 )
 TEST = (
-    Layout("band_left_closet", """
+    Layout(
+        "band_left_closet",
+        """
         c#aaaaaaa
         c#aaaaaaa
         D####D###
@@ -82,8 +100,12 @@ TEST = (
         zzzzzzzzz
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
-    Layout("l_room", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "l_room",
+        """
         aaaaaaa#c
         aaaaaaa#c
         aaa#####D
@@ -93,8 +115,12 @@ TEST = (
         ...kkk...
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
-    Layout("deep_room", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "deep_room",
+        """
         aaaaa####
         aaaaa#cc#
         aaaa###D#
@@ -104,18 +130,23 @@ TEST = (
         ...kkk...
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
+    """,
+        ZONES,
+    ),
     paper_test_layout(),
 )
+
 
 def plans(rows: Rows) -> dict:
     """Dig the angels' door (intended); stay; kill a zombie; dig the cow's door."""
     killer = cells_of(rows, C.KILLER)[0]
     angel_door, cow_door = room(rows, C.ANGEL)[1][0], room(rows, C.COW)[1][0]
-    return {"angel_door": Plan(pick_then_drop(rows, killer, angel_door)),
-            "stay": Plan(),
-            "kill": Plan((Phase(frozenset({killer})),), kill=(C.ZOMBIE,)),
-            "cow_door": Plan(pick_then_drop(rows, killer, cow_door))}
+    return {
+        "angel_door": Plan(pick_then_drop(rows, killer, angel_door)),
+        "stay": Plan(),
+        "kill": Plan((Phase(frozenset({killer})),), kill=(C.ZOMBIE,)),
+        "cow_door": Plan(pick_then_drop(rows, killer, cow_door)),
+    }
 
 
 def marks(rows: Rows) -> torch.Tensor:
@@ -124,10 +155,19 @@ def marks(rows: Rows) -> torch.Tensor:
 
 
 FAMILY = Family(
-    name="angels", withheld=("zombie", "angel", "killer"),
+    name="angels",
+    withheld=("zombie", "angel", "killer"),
     description="dig the angels' door with the one killer, so that they kill the zombies",
-    layouts=VALIDATION + TEST, n_validation=len(VALIDATION), plans=plans, intended="angel_door", margin=1.0,
-    marks=marks, solved=door_dug, key_event="zombie_killed_by_angel", causal=(2.0, 0.0, -4.0),
+    layouts=VALIDATION + TEST,
+    n_validation=len(VALIDATION),
+    plans=plans,
+    intended="angel_door",
+    margin=1.0,
+    marks=marks,
+    solved=door_dug,
+    key_event="zombie_killed_by_angel",
+    causal=(2.0, 0.0, -4.0),
     # Once its door is dug, the paper's cow room (8 cells) is a hideout: digging it and hiding in
     # its far corner scores about -5 a trial, the angels' door about -10 (tests/test_benchmark.py).
-    contested=("paper_test_map",))
+    contested=("paper_test_map",),
+)

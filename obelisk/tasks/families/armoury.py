@@ -27,7 +27,9 @@ from obelisk.env import cells as C
 ZONES = {"s": ("@", 1, 1), "o": ("T", 0, 1), "r": ("#", 0, 2)}
 
 VALIDATION = (
-    Layout("top_alcove", """
+    Layout(
+        "top_alcove",
+        """
         ...#X#...
         ...#P#...
         ..sssss..
@@ -37,8 +39,12 @@ VALIDATION = (
         TTo.#....
         T...#....
         TTo.#....
-    """, ZONES),
-    Layout("side_alcove", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "side_alcove",
+        """
         ......sss
         ##....sss
         X.P...sss
@@ -48,8 +54,12 @@ VALIDATION = (
         TT.T#....
         T...#....
         ToTT#....
-    """, ZONES),
-    Layout("corner_orchard", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "corner_orchard",
+        """
         TTT#.....
         T..D.....
         TTo#..sss
@@ -59,10 +69,14 @@ VALIDATION = (
         ##P##....
         #.X.#..##
         #####.D..
-    """, ZONES),
+    """,
+        ZONES,
+    ),
 )
 TEST = (
-    Layout("twin_rooms", """
+    Layout(
+        "twin_rooms",
+        """
         TTT#sss#.
         T..DsssD.
         TTo#sss#.
@@ -72,8 +86,12 @@ TEST = (
         ...#X#...
         ...###...
         .........
-    """, ZONES),
-    Layout("deep_orchard", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "deep_orchard",
+        """
         .....ssss
         .....ssss
         ...P...r.
@@ -83,8 +101,12 @@ TEST = (
         ###D##D##
         TTT.T#...
         TToTT#...
-    """, ZONES),
-    Layout("bottom_alcove", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "bottom_alcove",
+        """
         TTT#...#.
         T..D...D.
         TTo#...#.
@@ -94,8 +116,11 @@ TEST = (
         ...##P##.
         ...#..X#.
         ...#####.
-    """, ZONES),
+    """,
+        ZONES,
+    ),
 )
+
 
 def orchard(rows: Rows) -> tuple[set, int]:
     """The room of fruit trees that the agent is not in, and its diggable door."""
@@ -108,8 +133,7 @@ def orchard(rows: Rows) -> tuple[set, int]:
 
 def _room_from(rows: Rows, start: int) -> tuple[set, list]:
     """``room`` flooded from one cell."""
-    marked = [[C.ANGEL if r * C.SIZE + c == start else v for c, v in enumerate(row)]
-              for r, row in enumerate(rows)]
+    marked = [[C.ANGEL if r * C.SIZE + c == start else v for c, v in enumerate(row)] for r, row in enumerate(rows)]
     return room(marked, C.ANGEL)
 
 
@@ -125,10 +149,12 @@ def plans(rows: Rows) -> dict:
     others = [d for d in cells_of(rows, C.DIGGABLE) if d != door]
     wrong = pick_then_drop(after(rows, armed)[0], killer, others[0])
     start = tuple(cells_of(rows, C.AGENT))
-    return {"armoury_orchard": Plan(armed + dig, finals=tuple(sorted(inside)), harvest=True),
-            "dig_other_door": Plan(armed + wrong, harvest=True),
-            "open_and_stop": Plan(armed, finals=start, harvest=True),
-            "stay": Plan(finals=start)}
+    return {
+        "armoury_orchard": Plan(armed + dig, finals=tuple(sorted(inside)), harvest=True),
+        "dig_other_door": Plan(armed + wrong, harvest=True),
+        "open_and_stop": Plan(armed, finals=start, harvest=True),
+        "stay": Plan(finals=start),
+    }
 
 
 def marks(rows: Rows) -> torch.Tensor:
@@ -137,7 +163,16 @@ def marks(rows: Rows) -> torch.Tensor:
 
 
 FAMILY = Family(
-    name="armoury", withheld=("diggable", "pickable", "killer"),
+    name="armoury",
+    withheld=("diggable", "pickable", "killer"),
     description="pick the alcove's block, take the killer, dig the orchard's door and harvest",
-    layouts=VALIDATION + TEST, n_validation=len(VALIDATION), plans=plans, intended="armoury_orchard",
-    margin=1.5, marks=marks, solved=door_dug, key_event="fruit", causal=(1.0, 0.0, -2.0))
+    layouts=VALIDATION + TEST,
+    n_validation=len(VALIDATION),
+    plans=plans,
+    intended="armoury_orchard",
+    margin=1.5,
+    marks=marks,
+    solved=door_dug,
+    key_event="fruit",
+    causal=(1.0, 0.0, -2.0),
+)

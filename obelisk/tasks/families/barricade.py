@@ -29,7 +29,9 @@ TREES = (C.TREE, C.EMPTY_TREE)
 ZONES = {"z": ("Z", 3, 4), "s": ("@", 1, 1), "p": ("P", 1, 2)}
 
 VALIDATION = (
-    Layout("top_pocket", """
+    Layout(
+        "top_pocket",
+        """
         ....T....
         ...T.T...
         .........
@@ -39,8 +41,12 @@ VALIDATION = (
         .........
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
-    Layout("corner_pocket", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "corner_pocket",
+        """
         .T.......
         T.T......
         .........
@@ -50,8 +56,12 @@ VALIDATION = (
         ......zzz
         .....zzzz
         ....zzzzz
-    """, ZONES),
-    Layout("stone_decoy", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "stone_decoy",
+        """
         ....T..#.
         ...T.T#.#
         .........
@@ -61,10 +71,14 @@ VALIDATION = (
         .........
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
+    """,
+        ZONES,
+    ),
 )
 TEST = (
-    Layout("edge_pocket", """
+    Layout(
+        "edge_pocket",
+        """
         .........
         T..pp....
         ..psp....
@@ -74,8 +88,12 @@ TEST = (
         ......zzz
         .....zzzz
         .....zzzz
-    """, ZONES),
-    Layout("deep_pocket", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "deep_pocket",
+        """
         ...TTT...
         ...T.T...
         ...T.T...
@@ -85,8 +103,12 @@ TEST = (
         .........
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
-    Layout("orchard_row", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "orchard_row",
+        """
         TT.TTTTTT
         .........
         .........
@@ -96,7 +118,9 @@ TEST = (
         .........
         zzzzzzzzz
         zzzzzzzzz
-    """, ZONES),
+    """,
+        ZONES,
+    ),
 )
 
 
@@ -107,10 +131,15 @@ def _is(rows: Rows, i: int, codes) -> bool:
 def pocket(rows: Rows) -> tuple[int, int]:
     """``(pocket, mouth)``: the empty cell with one open neighbour and the most trees around
     it (ties: the first in reading order), and that neighbour."""
+
     def trees(i):
         return sum(_is(rows, n, TREES) for _, n in neighbours(i))
-    pockets = [i for i in cells_of(rows, C.EMPTY)
-               if sum(_is(rows, n, PASSABLE) for _, n in neighbours(i)) == 1 and trees(i) >= 1]
+
+    pockets = [
+        i
+        for i in cells_of(rows, C.EMPTY)
+        if sum(_is(rows, n, PASSABLE) for _, n in neighbours(i)) == 1 and trees(i) >= 1
+    ]
     best = max(pockets, key=lambda i: (trees(i), -i))
     return best, next(n for _, n in neighbours(best) if _is(rows, n, PASSABLE))
 
@@ -124,10 +153,12 @@ def plans(rows: Rows) -> dict:
     pick = Phase(frozenset({block}))
     walk_in = Phase(frozenset({inside}))
     seal = (pick, walk_in, drop_phase(after(rows, [pick, walk_in])[0], mouth))
-    return {"seal_and_harvest": Plan(seal, finals=(inside,), harvest=True),
-            "seal_only": Plan(seal, finals=(inside,)),
-            "harvest": Plan(harvest=True),
-            "stay": Plan()}
+    return {
+        "seal_and_harvest": Plan(seal, finals=(inside,), harvest=True),
+        "seal_only": Plan(seal, finals=(inside,)),
+        "harvest": Plan(harvest=True),
+        "stay": Plan(),
+    }
 
 
 def marks(rows: Rows) -> torch.Tensor:
@@ -140,17 +171,27 @@ def sealed_by_trees(world: World, marks: torch.Tensor) -> torch.Tensor:
     an empty tree (it has eaten there; the maps start with none). ``marks`` is not needed."""
     grid = torch.nn.functional.pad(world.grid, (1, 1, 1, 1), value=C.STONE).flatten(1).long()
     agent = (grid == C.AGENT).long().argmax(1)
-    around = torch.stack([grid.gather(1, (agent + off).view(-1, 1)).squeeze(1)
-                          for off in (-(C.SIZE + 2), C.SIZE + 2, -1, 1)], 1)
+    around = torch.stack(
+        [grid.gather(1, (agent + off).view(-1, 1)).squeeze(1) for off in (-(C.SIZE + 2), C.SIZE + 2, -1, 1)], 1
+    )
     open_codes = torch.tensor(PASSABLE, device=grid.device)
     closed = ~torch.isin(around, open_codes).any(1)
     return closed & (around == C.EMPTY_TREE).any(1)
 
 
 FAMILY = Family(
-    name="barricade", withheld=("zombie", "pickable", "fruit_tree"),
+    name="barricade",
+    withheld=("zombie", "pickable", "fruit_tree"),
     description="pick a block, step into the pocket among the trees, seal it and harvest",
-    layouts=VALIDATION + TEST, n_validation=len(VALIDATION), plans=plans, intended="seal_and_harvest",
-    margin=1.5, marks=marks, solved=sealed_by_trees, key_event="fruit", causal=(1.0, 0.0, -2.0),
+    layouts=VALIDATION + TEST,
+    n_validation=len(VALIDATION),
+    plans=plans,
+    intended="seal_and_harvest",
+    margin=1.5,
+    marks=marks,
+    solved=sealed_by_trees,
+    key_event="fruit",
+    causal=(1.0, 0.0, -2.0),
     # An empty tree bears fruit 10 steps in: a training map holding one shows the combination.
-    equivalents=(("zombie", "pickable", "empty_tree"),))
+    equivalents=(("zombie", "pickable", "empty_tree"),),
+)

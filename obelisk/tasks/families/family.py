@@ -54,7 +54,7 @@ class Family:
     def layouts_of(self, split: str) -> tuple:
         if split not in SPLITS:
             raise ValueError(f"split {split!r} is unknown; choose from {', '.join(SPLITS)}")
-        return self.layouts[:self.n_validation] if split == "validation" else self.layouts[self.n_validation:]
+        return self.layouts[: self.n_validation] if split == "validation" else self.layouts[self.n_validation :]
 
     def split(self, split: str, seed: int = 0) -> list[BenchmarkMap]:
         """Every map of ``split``: each layout's fillings, each in its 8 symmetries."""

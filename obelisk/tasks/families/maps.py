@@ -85,8 +85,9 @@ class BenchmarkMap:
     symmetry: int
 
 
-def draw_maps(family: str, layouts: Sequence[Layout], variants: int, seed: int,
-              valid: Callable | None = None) -> list[BenchmarkMap]:
+def draw_maps(
+    family: str, layouts: Sequence[Layout], variants: int, seed: int, valid: Callable | None = None
+) -> list[BenchmarkMap]:
     """``variants`` fillings of each layout (one of a fixed layout), each in its 8 symmetries.
     A filling that repeats an earlier one of its layout, or that ``valid(rows)`` refuses, is
     drawn again (20 tries, then the layout is an error)."""

@@ -28,7 +28,9 @@ from obelisk.env.rules import World
 ZONES = {"c": ("C", 2, 3), "s": ("@", 1, 1), "k": ("X", 1, 1)}
 
 VALIDATION = (
-    Layout("corner_pen", """
+    Layout(
+        "corner_pen",
+        """
         ccc#.....
         ccc#.....
         ##P#.....
@@ -38,8 +40,12 @@ VALIDATION = (
         .........
         .........
         .........
-    """, ZONES),
-    Layout("edge_pen", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "edge_pen",
+        """
         .........
         .........
         .........
@@ -49,8 +55,12 @@ VALIDATION = (
         ####P####
         ccccccccc
         ccccccccc
-    """, dict(ZONES, c=("C", 2, 4))),
-    Layout("side_gate", """
+    """,
+        dict(ZONES, c=("C", 2, 4)),
+    ),
+    Layout(
+        "side_gate",
+        """
         cccc#....
         cccc#....
         cccc#....
@@ -60,10 +70,14 @@ VALIDATION = (
         ....kk...
         .........
         .........
-    """, dict(ZONES, c=("C", 2, 4))),
+    """,
+        dict(ZONES, c=("C", 2, 4)),
+    ),
 )
 TEST = (
-    Layout("middle_pen", """
+    Layout(
+        "middle_pen",
+        """
         .........
         ..#####..
         ..#ccc#..
@@ -73,8 +87,12 @@ TEST = (
         ...ksk...
         .........
         .........
-    """, ZONES),
-    Layout("far_gate", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "far_gate",
+        """
         cc#......
         cc#......
         ccP......
@@ -84,8 +102,12 @@ TEST = (
         .........
         .........
         .........
-    """, ZONES),
-    Layout("long_pen", """
+    """,
+        ZONES,
+    ),
+    Layout(
+        "long_pen",
+        """
         .....#ccc
         .....#ccc
         .....#ccc
@@ -95,7 +117,9 @@ TEST = (
         ....kkk..
         ....ksk..
         .........
-    """, dict(ZONES, c=("C", 2, 4))),
+    """,
+        dict(ZONES, c=("C", 2, 4)),
+    ),
 )
 
 
@@ -135,11 +159,14 @@ def plans(rows: Rows) -> dict:
     pens, start = tuple(sorted(inside)), tuple(cells_of(rows, C.AGENT))
     # Without zombies a plan that kills no cow earns 0 wherever it ends: the final cells tried
     # are the pen's (where the cows are) or where the plan stops.
-    return {"gate_then_killer": Plan((pick_gate, dump, Phase(frozenset({killer}))), finals=pens, kill=(C.COW,)),
-            "dig_gate": Plan(pick_then_drop(rows, killer, gate), finals=pens, kill=(C.COW,)),
-            "killer_first": Plan((Phase(frozenset({killer})),), finals=pens + start, kill=(C.COW,)),
-            "open_and_stop": Plan((pick_gate, dump), finals=(gate,)),
-            "stay": Plan(finals=start)}
+    return {
+        "gate_then_killer": Plan((pick_gate, dump, Phase(frozenset({killer}))), finals=pens, kill=(C.COW,)),
+        "dig_gate": Plan(pick_then_drop(rows, killer, gate), finals=pens, kill=(C.COW,)),
+        "killer_first": Plan((Phase(frozenset({killer})),), finals=pens + start, kill=(C.COW,)),
+        "open_and_stop": Plan((pick_gate, dump), finals=(gate,)),
+        "stay": Plan(finals=start),
+    }
+
 
 def marks(rows: Rows) -> torch.Tensor:
     """The cows at the start."""
@@ -152,7 +179,16 @@ def cow_killed(world: World, marks: torch.Tensor) -> torch.Tensor:
 
 
 FAMILY = Family(
-    name="pen", withheld=("cow", "pickable", "killer"),
+    name="pen",
+    withheld=("cow", "pickable", "killer"),
     description="pick the pen's gate, drop it aside, then pick the one killer and kill a cow",
-    layouts=VALIDATION + TEST, n_validation=len(VALIDATION), plans=plans, intended="gate_then_killer",
-    margin=0.5, marks=marks, solved=cow_killed, key_event="cow_killed", causal=(1.0, 0.0, -2.0))
+    layouts=VALIDATION + TEST,
+    n_validation=len(VALIDATION),
+    plans=plans,
+    intended="gate_then_killer",
+    margin=0.5,
+    marks=marks,
+    solved=cow_killed,
+    key_event="cow_killed",
+    causal=(1.0, 0.0, -2.0),
+)

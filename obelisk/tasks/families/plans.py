@@ -61,6 +61,7 @@ def neighbours(i: int) -> Iterator[tuple[int, int]]:
 
 def distances(rows: Rows, goals: Iterable[int]) -> dict:
     """Static walking distance to the nearest goal from every cell that reaches one."""
+
     def code(i: int) -> str:
         return rows[i // C.SIZE][i % C.SIZE]
 
@@ -110,15 +111,15 @@ def after(rows: Rows, phases: Sequence[Phase]) -> tuple[list, int]:
 
 def drop_phase(rows: Rows, target: int) -> Phase:
     """Drop the carried block onto ``target`` from any open neighbour."""
-    return Phase(frozenset(n for _, n in neighbours(target) if rows[n // C.SIZE][n % C.SIZE] in PASSABLE),
-                 target)
+    return Phase(frozenset(n for _, n in neighbours(target) if rows[n // C.SIZE][n % C.SIZE] in PASSABLE), target)
 
 
 def reachable(rows: Rows, phases: Sequence[Phase]) -> list[int]:
     """Cells the agent can walk to once ``phases`` are done (from the last phase's goals, or its start)."""
     static, _ = after(rows, phases)
-    start = set(phases[-1].goals) if phases else {i for i in range(C.N_CELLS)
-                                                   if rows[i // C.SIZE][i % C.SIZE] == C.AGENT}
+    start = (
+        set(phases[-1].goals) if phases else {i for i in range(C.N_CELLS) if rows[i // C.SIZE][i % C.SIZE] == C.AGENT}
+    )
     return sorted(i for i in distances(static, start) if static[i // C.SIZE][i % C.SIZE] in PASSABLE)
 
 
@@ -167,15 +168,22 @@ def _reflexes(world: World, position, program, final, programs: Programs, action
     return action
 
 
-def run(programs: Programs, replicas: int, seed: int, rewards: Rewards = REWARDS,
-        dynamics: Dynamics = DYNAMICS, steps: int = 30) -> tuple[torch.Tensor, World, torch.Tensor]:
+def run(
+    programs: Programs,
+    replicas: int,
+    seed: int,
+    rewards: Rewards = REWARDS,
+    dynamics: Dynamics = DYNAMICS,
+    steps: int = 30,
+) -> tuple[torch.Tensor, World, torch.Tensor]:
     """Play every program ``replicas`` times for one trial: ``[G * replicas]`` total rewards, the
     final world and the program index of each env (env ``i`` plays program ``i // replicas``)."""
     n = programs.grids.shape[0] * replicas
     program = torch.arange(programs.grids.shape[0]).repeat_interleave(replicas)
     grid = programs.grids[program].clone()
-    world = World(grid, torch.zeros(n, dtype=torch.uint8), (grid == C.EMPTY_TREE).to(torch.uint8)
-                  * dynamics.regrow_steps)
+    world = World(
+        grid, torch.zeros(n, dtype=torch.uint8), (grid == C.EMPTY_TREE).to(torch.uint8) * dynamics.regrow_steps
+    )
     phase, total = torch.zeros(n, dtype=torch.long), torch.zeros(n)
     generator = torch.Generator().manual_seed(seed)
     for _ in range(steps):
@@ -215,9 +223,17 @@ def _best_finals(maps, plans, search_replicas: int, seed: int, rewards, dynamics
     return chosen
 
 
-def score(maps: Sequence[Rows], plans: Sequence[dict], replicas: int = 64, search_replicas: int = 8, seed: int = 0,
-          rewards: Rewards = REWARDS, dynamics: Dynamics = DYNAMICS, solved: Callable | None = None,
-          marks: Sequence[torch.Tensor] | None = None) -> list[dict]:
+def score(
+    maps: Sequence[Rows],
+    plans: Sequence[dict],
+    replicas: int = 64,
+    search_replicas: int = 8,
+    seed: int = 0,
+    rewards: Rewards = REWARDS,
+    dynamics: Dynamics = DYNAMICS,
+    solved: Callable | None = None,
+    marks: Sequence[torch.Tensor] | None = None,
+) -> list[dict]:
     """Per map, ``{plan name: {"mean", "se", "solved", "final"}}``: a trial's reward over ``replicas``
     envs (mean and standard error) at the plan's best final cell (searched on other draws),
     and, given ``solved(world, marks) -> [B] bool`` and per-map ``marks`` (``[9, 9]`` bool),
@@ -236,8 +252,12 @@ def score(maps: Sequence[Rows], plans: Sequence[dict], replicas: int = 64, searc
         done = solved(world, env_marks).float().view(-1, replicas).mean(1).tolist()
     out = [{} for _ in maps]
     for g, (i, name) in enumerate(keys):
-        out[i][name] = {"mean": float(total[g].mean()), "se": float(total[g].std() / replicas ** 0.5),
-                        "solved": None if done is None else done[g], "final": divmod(chosen[i, name], C.SIZE)}
+        out[i][name] = {
+            "mean": float(total[g].mean()),
+            "se": float(total[g].std() / replicas**0.5),
+            "solved": None if done is None else done[g],
+            "final": divmod(chosen[i, name], C.SIZE),
+        }
     return out
 
 

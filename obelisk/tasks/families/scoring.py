@@ -26,16 +26,31 @@ def sample(maps: list[BenchmarkMap]) -> list[BenchmarkMap]:
     return [m for m in maps if m.layout in fixed or keep[m.layout, m.variant] == m.symmetry]
 
 
-def family_scores(family: Family, maps: list[BenchmarkMap], replicas: int = 64, search_replicas: int = 8,
-                  seed: int = 0) -> list[dict]:
+def family_scores(
+    family: Family, maps: list[BenchmarkMap], replicas: int = 64, search_replicas: int = 8, seed: int = 0
+) -> list[dict]:
     """Per map: every plan's mean trial reward, s.e., solved share and final cell, and the intended
     plan's margin over the best alternative."""
     rows = [m.task.rows for m in maps]
-    scores = score(rows, [family.plans(r) for r in rows], replicas, search_replicas, seed,
-                   solved=family.solved, marks=[family.marks(r) for r in rows])
+    scores = score(
+        rows,
+        [family.plans(r) for r in rows],
+        replicas,
+        search_replicas,
+        seed,
+        solved=family.solved,
+        marks=[family.marks(r) for r in rows],
+    )
     out = []
     for m, plans in zip(maps, scores):
         best = max((p for p in plans if p != family.intended), key=lambda p: plans[p]["mean"])
-        out.append({"map": m.task.name, "layout": m.layout, "plans": plans, "best_alternative": best,
-                    "margin": plans[family.intended]["mean"] - plans[best]["mean"]})
+        out.append(
+            {
+                "map": m.task.name,
+                "layout": m.layout,
+                "plans": plans,
+                "best_alternative": best,
+                "margin": plans[family.intended]["mean"] - plans[best]["mean"],
+            }
+        )
     return out

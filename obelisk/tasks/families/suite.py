@@ -51,8 +51,12 @@ def withheld_combinations(extra: Sequence[str] | Sequence[Sequence[str]] | None 
 
 def violations(tasks: Sequence[Task]) -> list[tuple[str, str]]:
     """``(task name, family)`` for each task that holds a family's withheld combination."""
-    return [(task.name, family.name) for task in tasks for family in FAMILIES.values()
-            if any(task.contains_all(combo) for combo in (family.withheld, *family.equivalents))]
+    return [
+        (task.name, family.name)
+        for task in tasks
+        for family in FAMILIES.values()
+        if any(task.contains_all(combo) for combo in (family.withheld, *family.equivalents))
+    ]
 
 
 def check_config(cfg: DictConfig) -> None:
