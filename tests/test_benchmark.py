@@ -188,3 +188,26 @@ def test_the_symmetry_script_plays_the_eight_symmetries_of_the_test_map(tmp_path
     for r in rows.values():
         assert all(0.0 <= r[c] <= 1.0 for c in ("simulator", "blank", "none"))
         assert r["thinking_value"] == round(r["simulator"] - max(r["blank"], r["none"]), 4)
+
+
+def test_the_imagined_events_script_zeroes_each_reward_event_in_the_imagination_alone(tmp_path):
+    """scripts/imagined_events.py: the benchmark's three conditions, then one per reward event of
+    ``conf/env/gridworld.yaml``, each on every map of the split."""
+    import json
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    out = subprocess.run(
+        [sys.executable, "scripts/imagined_events.py", "--threads", "1", "eval.n_envs=4"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    ).stdout
+    rows = json.loads(out.splitlines()[-1])["real_trial"]
+    events = ["zombie_killed", "zombie_killed_by_angel", "cow_killed", "fruit", "zombie_touch"]
+    assert list(rows) == ["simulator", "blank", "none"] + [f"{e}=0" for e in events]
+    assert all(0.0 <= r["solved"] <= 1.0 and r["n_envs"] == rows["simulator"]["n_envs"] for r in rows.values())
