@@ -209,5 +209,5 @@ def test_the_imagined_events_script_zeroes_each_reward_event_in_the_imagination_
     ).stdout
     rows = json.loads(out.splitlines()[-1])["real_trial"]
     events = ["zombie_killed", "zombie_killed_by_angel", "cow_killed", "fruit", "zombie_touch"]
-    assert list(rows) == ["simulator", "blank", "none"] + [f"{e}=0" for e in events]
+    assert list(rows) == ["simulator", "blank", "none", "decoy"] + [f"{e}=0" for e in events]
     assert all(0.0 <= r["solved"] <= 1.0 and r["n_envs"] == rows["simulator"]["n_envs"] for r in rows.values())
