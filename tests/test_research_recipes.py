@@ -138,3 +138,29 @@ def test_experiment_twins_imagined_reward_is_twins_with_the_imagined_reward_in_t
     assert paid.agent.loss.imagined_reward_coeff == 0.3 and twins.agent.loss.imagined_reward_coeff == 0.0
     paid.agent.loss.imagined_reward_coeff = 0.0
     assert paid == twins  # nothing else differs
+
+
+def test_experiment_twins_orchards_adds_three_fruit_maps_and_their_twins_and_keeps_six_evolving_slots():
+    import os
+    import sys
+
+    from obelisk.tasks.library import starting_tasks
+    from obelisk.tasks.orchards import ORCHARD_ASCII
+
+    from conftest import ROOT
+
+    twins = compose_config("run_dir=unused", "experiment=research/twins")
+    orchards = compose_config("run_dir=unused", "experiment=research/twins_orchards")
+    added = [n for n in orchards.curriculum.starting_tasks if n not in twins.curriculum.starting_tasks]
+    assert added == [name + twin for name in ORCHARD_ASCII for twin in ("", "_poison")]
+    assert orchards.curriculum.n_tasks - orchards.curriculum.keep_starting == 6 == (
+        twins.curriculum.n_tasks - twins.curriculum.keep_starting
+    )
+    tasks = starting_tasks(added)
+    assert [t.fruit_scale for t in tasks] == [1.0, -1.0] * 3
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    from lookalike_transfer import maps  # the probe maps stay unseen
+
+    probes = {t.rows for t in maps()}
+    for task in tasks:
+        assert set(task.elements()) <= {"agent", "fruit_tree", "stone"} and task.rows not in probes

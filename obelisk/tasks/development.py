@@ -10,6 +10,8 @@ their look-alike twins.
 (True, True, False)
 """
 
+from obelisk.tasks.orchards import ORCHARD_ASCII
+
 # name -> map, in the legend of ``obelisk.tasks.task``.
 DEVELOPMENT_ASCII = {
     # The test task's walls, doors and killer, with fruit trees in one room and nothing in
@@ -180,6 +182,7 @@ DEVELOPMENT_ASCII = {
         .........
         .........
     """,
+    **ORCHARD_ASCII,  # fruit maps of their own, with poison twins (not test-derived)
 }
 
 
@@ -221,7 +224,7 @@ LOOKALIKE_TWINS = (
 )
 # The paper's own starting tasks with fruit (``experiment=research/twins``: none is test-derived).
 PAPER_POISON_TWINS = ("dig_to_trees", "fruit_trees", "dig_or_kill")
-POISON_TWINS = LOOKALIKE_TWINS + PAPER_POISON_TWINS[:2]
+POISON_TWINS = LOOKALIKE_TWINS + PAPER_POISON_TWINS[:2] + tuple(ORCHARD_ASCII)
 POISON = "_poison"
 LOOKALIKE_STARTING = ZOMBIE_DOOR_STARTING + ("dig_or_kill",) + tuple(name + POISON for name in LOOKALIKE_TWINS)
 
