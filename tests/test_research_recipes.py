@@ -153,8 +153,10 @@ def test_experiment_twins_orchards_adds_three_fruit_maps_and_their_twins_and_kee
     orchards = compose_config("run_dir=unused", "experiment=research/twins_orchards")
     added = [n for n in orchards.curriculum.starting_tasks if n not in twins.curriculum.starting_tasks]
     assert added == [name + twin for name in ORCHARD_ASCII for twin in ("", "_poison")]
-    assert orchards.curriculum.n_tasks - orchards.curriculum.keep_starting == 6 == (
-        twins.curriculum.n_tasks - twins.curriculum.keep_starting
+    assert (
+        orchards.curriculum.n_tasks - orchards.curriculum.keep_starting
+        == 6
+        == (twins.curriculum.n_tasks - twins.curriculum.keep_starting)
     )
     tasks = starting_tasks(added)
     assert [t.fruit_scale for t in tasks] == [1.0, -1.0] * 3
