@@ -12,9 +12,10 @@ standard error), then one JSON line.
 
 ``fruit_trees`` is the paper's starting task (on which ``experiment=research/twins`` trains its poison
 twin); the other maps are drawn here, of fruit trees and stone only, and no training recipe uses them.
-They were kept from a few drawn for the purpose because the shipped agent, which never trained on a twin,
-eats on them with no thinking. A row, a column and orchards in the other three corners, two or more steps
-away, it leaves alone: its fruit-seeking goes to the top-left corner and to trees next to it.
+They were kept from nine drawn for the purpose because the shipped agent, which never trained on a twin,
+eats on them with no thinking. Six it leaves alone (a row, a column and orchards in the other three corners,
+two or more steps away): its fruit-seeking goes to the top-left corner and to trees next to it. The ninth, an
+open orchard in the top-left corner, is ``orchard_walled`` without its wall.
 """
 
 import argparse
