@@ -13,9 +13,10 @@ shapes and dtypes of ``play_episode``'s. With the agent's dense ``nn.LSTM`` step
 actions unless rounding moves a probability across a draw (``tests/test_sparse_input.py``).
 
 Played here: a plain ``ThinkingEnv`` whose real env, imagination and shadow are
-``GridWorldEnv``s (simulator thinking, no thinking, the blank control), an agent without an
-egocentric view, sampled actions. Anything else (world-model or encoded thinking, research
-probes, most-likely actions) is played by ``play_episode`` (``supports``).
+``GridWorldEnv``s (simulator thinking, no thinking, the blank control), an agent with or without
+an egocentric view (applied to each step's input, as its policy applies it), sampled actions.
+Anything else (world-model or encoded thinking, research probes, most-likely actions) is played
+by ``play_episode`` (``supports``).
 """
 
 import torch
@@ -58,7 +59,6 @@ def supports(env: EnvBase, agent, keep, exploration) -> bool:
     return (
         all(e is None or type(e) is GridWorldEnv for e in inner)
         and isinstance(agent, LSTMActorCritic)
-        and agent.view is None
         and all((k if isinstance(k, tuple) else (k,)) in PRODUCED for k in keep)
     )
 
@@ -109,10 +109,12 @@ class StepInputs:
 
 
 def lstm_step(agent: LSTMActorCritic, obs: torch.Tensor, h: torch.Tensor, c: torch.Tensor, table):
-    """The agent's LSTM on one ``[B, 837]`` input from the ``[B, H]`` state: sparse (as its pass over
-    whole episodes; ``table``: ``sparse.input_table``) or its ``nn.LSTM`` itself (as TorchRL's
-    ``LSTMModule`` calls it). Returns ``(h, c)``."""
+    """The agent's LSTM on one ``[B, 837]`` input (through its egocentric view, if it has one) from
+    the ``[B, H]`` state: sparse (as its pass over whole episodes; ``table``: ``sparse.input_table``)
+    or its ``nn.LSTM`` itself (as TorchRL's ``LSTMModule`` calls it). Returns ``(h, c)``."""
     lstm = agent.lstm.lstm
+    if agent.view is not None:
+        obs = agent.view.module(obs)
     if agent.sparse_input:
         return sparse.lstm_step(lstm, sparse.input_gates(lstm, obs, table), h, c)
     _, (h, c) = lstm(obs.unsqueeze(1), (h.unsqueeze(0), c.unsqueeze(0)))

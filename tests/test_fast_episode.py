@@ -106,5 +106,19 @@ def test_what_it_cannot_play_goes_to_play_episode():
     assert not fast_episode.supports(simulator, agent, LOSS_KEYS, ExplorationType.MODE)
     assert not fast_episode.supports(agent.wrap_env(probed), agent, LOSS_KEYS, ExplorationType.RANDOM)
     assert not fast_episode.supports(simulator, agent, ("lstm_input",), ExplorationType.RANDOM)
-    egocentric = LSTMActorCritic(real.observation_spec, real.action_spec, hidden_size=8, egocentric_radius=2)
-    assert not fast_episode.supports(simulator, egocentric, LOSS_KEYS, ExplorationType.RANDOM)
+
+
+def test_an_egocentric_agent_plays_alike():
+    """The view is applied to each step's input as the agent's policy applies it."""
+    env = thinking("simulator")
+    torch.manual_seed(0)
+    agent = LSTMActorCritic(
+        env.observation_spec, env.action_spec, hidden_size=16, egocentric_radius=3, sparse_input=False
+    )
+    plain, fast = episodes("simulator", agent)
+    for key in KEYS:
+        assert torch.equal(plain[key], fast[key]), key
+    # The sparse pass over whole episodes reads the view too: it gives the rollout's embeddings.
+    agent.sparse_input = True
+    replayed = agent.embed_episodes(fast.select("observation", "is_init").clone())
+    torch.testing.assert_close(replayed["embed"], fast["embed"])

@@ -166,3 +166,11 @@ def test_experiment_twins_orchards_adds_three_fruit_maps_and_their_twins_and_kee
     probes = {t.rows for t in maps()}
     for task in tasks:
         assert set(task.elements()) <= {"agent", "fruit_tree", "stone"} and task.rows not in probes
+
+
+def test_experiment_twins_orchards_egocentric_is_twins_orchards_with_a_9x9_egocentric_window():
+    orchards = compose_config("run_dir=unused", "experiment=research/twins_orchards")
+    egocentric = compose_config("run_dir=unused", "experiment=research/twins_orchards_egocentric")
+    assert egocentric.agent.net.egocentric_radius == 4 and orchards.agent.net.egocentric_radius == 0
+    egocentric.agent.net.egocentric_radius = 0
+    assert egocentric == orchards  # nothing else differs

@@ -34,21 +34,31 @@ class EgocentricView(nn.Module):
         super().__init__()
         if not 1 <= radius <= C.SIZE - 1:
             raise ValueError(f"agent.net.egocentric_radius={radius}: must be 1 to {C.SIZE - 1}")
-        self.radius, width = radius, 2 * radius + 1
-        self.padded_side = C.SIZE + 2 * radius
-        rows, cols = torch.meshgrid(torch.arange(width), torch.arange(width), indexing="ij")
-        # Flat index in the padded grid of window cell (i, j) for an agent at (0, 0).
-        self.register_buffer("window", (rows * self.padded_side + cols).flatten(), persistent=False)
-        self.out_size = (C.N_PLANES - 1) * width * width + (C.OBS_SIZE - C.N_PLANES * C.N_CELLS)
+        self.radius = radius
+        # One gather per input: for each agent cell, the input index of every output value.
+        self.register_buffer("index", self.index_table(radius), persistent=False)
+        self.out_size = self.index.shape[1]
+
+    @staticmethod
+    def index_table(radius: int) -> torch.Tensor:
+        """``[81, out_size]``: for an agent on cell ``a``, output ``k`` is input ``index[a, k]`` of the
+        input extended by a 0 (``OBS_SIZE``) and a 1 (``OBS_SIZE + 1``), which off-world cells read."""
+        offsets = torch.arange(-radius, radius + 1)
+        agent_row, agent_col = torch.arange(C.N_CELLS) // C.SIZE, torch.arange(C.N_CELLS) % C.SIZE
+        rows = agent_row[:, None, None] + offsets[None, :, None]  # [81, width, 1]
+        cols = agent_col[:, None, None] + offsets[None, None, :]  # [81, 1, width]
+        inside = (rows >= 0) & (rows < C.SIZE) & (cols >= 0) & (cols < C.SIZE)
+        cell = (rows * C.SIZE + cols).clamp(0, C.N_CELLS - 1)
+        planes = []
+        for plane in range(C.N_PLANES - 1):  # the 9 non-agent planes; the agent plane is plane 0
+            off_world = C.OBS_SIZE + 1 if plane == STONE_PLANE else C.OBS_SIZE
+            planes.append(torch.where(inside, (1 + plane) * C.N_CELLS + cell, off_world).flatten(1))
+        rest = torch.arange(C.N_PLANES * C.N_CELLS, C.OBS_SIZE).expand(C.N_CELLS, -1)
+        return torch.cat([*planes, rest], dim=1)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         lead, flat = obs.shape[:-1], obs.reshape(-1, obs.shape[-1])
-        planes = flat[:, : C.N_PLANES * C.N_CELLS].view(-1, C.N_PLANES, C.SIZE, C.SIZE)
-        agent_cell = planes[:, 0].flatten(1).argmax(1)  # 0 if the agent plane is blank
-        row, col = agent_cell // C.SIZE, agent_cell % C.SIZE
-        others = nn.functional.pad(planes[:, 1:], (self.radius,) * 4)
-        others[:, STONE_PLANE] = nn.functional.pad(planes[:, 1 + STONE_PLANE], (self.radius,) * 4, value=1.0)
-        index = (row * self.padded_side + col)[:, None] + self.window  # [N, width**2]
-        view = others.flatten(2).gather(2, index[:, None].expand(-1, others.shape[1], -1))
-        rest = flat[:, C.N_PLANES * C.N_CELLS :]
-        return torch.cat([view.flatten(1), rest], dim=1).view(*lead, -1)
+        agent_cell = flat[:, : C.N_CELLS].argmax(1)  # 0 if the agent plane is blank
+        constants = torch.tensor([0.0, 1.0], dtype=flat.dtype, device=flat.device).expand(flat.shape[0], 2)
+        extended = torch.cat([flat, constants], dim=1)
+        return extended.gather(1, self.index[agent_cell]).view(*lead, -1)

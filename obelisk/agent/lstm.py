@@ -85,8 +85,8 @@ class LSTMActorCritic(nn.Module):
         """Re-run the LSTM over ``[B, T]`` episodes with gradients, then ``next_embed``."""
         if self.view is not None:
             self.view(rollout)
-        if self.sparse_input and self.view is None and self._from_rest(rollout):
-            rollout["embed"] = sparse_lstm(self.lstm.lstm, rollout["observation"])
+        if self.sparse_input and self._from_rest(rollout):
+            rollout["embed"] = sparse_lstm(self.lstm.lstm, rollout[self.lstm.in_keys[0]])
             return self.next_embed(rollout)
         kernel = (
             mkldnn.flags(enabled=False, deterministic=None, allow_tf32=None, fp32_precision=None)
