@@ -7,7 +7,8 @@ input prints one line ``error: ...`` and exits 2 (``HYDRA_FULL_ERROR=1`` for the
 import hydra
 from omegaconf import DictConfig
 
-from obelisk.config import cli, one_line_errors  # also registers conf/config.yaml's schema
+import obelisk.config  # noqa: F401  registers conf/config.yaml's schema and its checks
+from obelisk.errors import cli, one_line_errors
 
 
 @hydra.main(config_path="conf", config_name="config", version_base="1.3")

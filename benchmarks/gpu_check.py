@@ -169,7 +169,7 @@ def env_steps(batch: int, steps: int) -> float:
 
 def attempt(name: str, fn, rows: list, failed: list):
     """``fn()``, or None with a FAILED row: one broken part does not hide the others."""
-    from obelisk.config import one_line
+    from obelisk.errors import one_line
 
     try:
         return fn()

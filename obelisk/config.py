@@ -2,22 +2,16 @@
 
 Types and keys are checked as Hydra composes, against the schema of ``obelisk/schema.py``
 (imported here, which registers it). ``validate`` adds the checks types cannot express
-(ranges, choices, files), and ``cli`` turns the expected errors into ``error: <message>``
+(ranges, choices, files); ``obelisk.errors`` turns the expected errors into ``error: <message>``
 and exit status 2.
 """
 
-import functools
 import math
 import os
-import re
 import struct
-import sys
-from typing import Any, Callable, Iterator
+from typing import Any, Iterator
 
-from hydra.core.hydra_config import HydraConfig
-from hydra.errors import HydraException
 from omegaconf import DictConfig, OmegaConf
-from omegaconf.errors import OmegaConfBaseException
 
 import obelisk.schema  # noqa: F401  registers obelisk_schema, which conf/config.yaml names
 from obelisk.choices import (
@@ -253,68 +247,3 @@ def validate(cfg: DictConfig) -> None:
     if "decoy" in (cfg.eval.modes or ()) and cfg.eval.pool_file is None:
         raise ValueError("eval.modes holds 'decoy', which imagines another task of a pool; set eval.pool_file")
     _check_files(cfg)
-
-
-# -- the command line: expected errors in one line -----------------------------------
-# OSError: a directory or file that cannot be made or read (``hydra.run.dir=/proc/x``, a full disk).
-EXPECTED_ERRORS = (ValueError, FloatingPointError, HydraException, OmegaConfBaseException, OSError)
-
-
-def _omegaconf_line(err: OmegaConfBaseException) -> str:
-    head = (str(err).splitlines() or [type(err).__name__])[0].strip()
-    key = getattr(err, "full_key", None)
-    return f"{head} (key {key})" if key and key not in head else head
-
-
-def one_line(err: BaseException) -> str:
-    """The message of ``err`` in one line; Hydra's lists of options become comma-separated."""
-    if isinstance(err, OmegaConfBaseException):
-        return _omegaconf_line(err)
-    if isinstance(err, OSError) and err.filename is not None:
-        return f"{err.filename}: {err.strerror or type(err).__name__}"
-    text = str(err).split("\nConfig search path:")[0]
-    text = re.sub(r"\n\t", ", ", re.sub(r":\n\t", ": ", text))
-    lines = [line.strip() for line in text.splitlines() if line.strip()] or [type(err).__name__]
-    if isinstance(err.__cause__, OmegaConfBaseException):  # Hydra wraps what OmegaConf found
-        lines[0] = f"{lines[0].rstrip('.')}: {_omegaconf_line(err.__cause__)}"
-    return "; ".join(lines)
-
-
-_REPORT = {"one_line": False}  # set by cli: print expected errors in one line
-
-
-def one_line_errors(task: Callable[[DictConfig], Any]) -> Callable[[DictConfig], Any]:
-    """Decorate the Hydra task function: under ``cli``, an expected error of a single run
-    prints one line and exits 2 here, before Hydra adds its own report line. A sweep's
-    jobs raise as usual, so that Hydra still runs the other jobs and names the failed one."""
-
-    @functools.wraps(task)
-    def wrapped(cfg: DictConfig) -> Any:
-        try:
-            return task(cfg)
-        except EXPECTED_ERRORS as err:
-            if not _REPORT["one_line"] or HydraConfig.get().mode.name == "MULTIRUN":
-                raise
-            _exit_with(err)
-
-    return wrapped
-
-
-def _exit_with(err: BaseException) -> None:
-    print(f"error: {one_line(err)}", file=sys.stderr)
-    sys.exit(2)
-
-
-def cli(main: Callable[[], Any]) -> None:
-    """Run a ``@hydra.main`` function; an expected error prints ``error: <message>`` and exits 2.
-
-    ``HYDRA_FULL_ERROR=1`` keeps the full traceback.
-    """
-    _REPORT["one_line"] = os.environ.get("HYDRA_FULL_ERROR") != "1"
-    os.environ["HYDRA_FULL_ERROR"] = "1"  # so that Hydra raises to us instead of printing its report
-    try:
-        main()
-    except EXPECTED_ERRORS as err:
-        if not _REPORT["one_line"]:
-            raise
-        _exit_with(err)

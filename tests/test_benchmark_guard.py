@@ -10,7 +10,8 @@ from hydra import compose, initialize_config_dir
 
 from obelisk.tasks.families.maps import symmetry
 from obelisk.tasks.families.suite import FAMILIES, violations, withheld_combinations
-from obelisk.config import EXPECTED_ERRORS, one_line, validate
+from obelisk.config import validate
+from obelisk.errors import EXPECTED_ERRORS, one_line
 from obelisk.curriculum import TaskPool
 from obelisk.env import GridWorldEnv, WithheldTaskError
 from obelisk.env import cells as C

@@ -13,7 +13,8 @@ from omegaconf import OmegaConf
 
 from obelisk import tasks
 from obelisk.agent.checkpoint import load_agent
-from obelisk.config import EXPECTED_ERRORS, one_line, validate
+from obelisk.config import validate
+from obelisk.errors import EXPECTED_ERRORS, one_line
 from obelisk.curriculum import TaskPool
 from obelisk.env import GridWorldEnv, WithheldTaskError
 from obelisk.stages import _group_and_name
