@@ -17,7 +17,8 @@ import time
 
 import torch
 
-from obelisk.env import GridWorldEnv, rules
+from obelisk.env import GridWorldEnv
+from obelisk.env import observation
 from obelisk.env import cells as C
 from obelisk.tasks import test_task
 
@@ -35,7 +36,7 @@ def worlds(batch: int, steps: int) -> torch.Tensor:
 
 
 def float_planes(grid: torch.Tensor, out: torch.Tensor) -> torch.Tensor:
-    return rules.binary_planes(grid, out=out)
+    return observation.binary_planes(grid, out=out)
 
 
 def uint8_planes(grid: torch.Tensor, out: torch.Tensor) -> torch.Tensor:

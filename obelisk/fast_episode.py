@@ -26,6 +26,7 @@ from torchrl.envs.utils import ExplorationType
 
 from obelisk.agent import LSTMActorCritic, sparse
 from obelisk.env import GridWorldEnv, rules
+from obelisk.env import observation
 from obelisk.env import cells as C
 from obelisk.env.agent_input import FIELDS, NO_ACTION
 from obelisk.thinking import ThinkingEnv
@@ -103,8 +104,8 @@ class StepInputs:
             obs[:, : FIELDS.start] = 0.0
             obs[:, FIELDS.start :] = fields
             return obs
-        rules.binary_planes(world.grid, out=obs[:, : C.CARRIED_SLICE.start])
-        obs[:, C.CARRIED_SLICE.start :] = torch.cat([rules.carried_one_hot(world.carried), fields], dim=1)
+        observation.binary_planes(world.grid, out=obs[:, : C.CARRIED_SLICE.start])
+        obs[:, C.CARRIED_SLICE.start :] = torch.cat([observation.carried_one_hot(world.carried), fields], dim=1)
         return obs
 
 

@@ -41,7 +41,7 @@ from torchrl.envs import EnvBase
 from obelisk.schema import ThinkingConfig
 from obelisk.env import INIT_STATE, GridWorldEnv
 from obelisk.env import cells as C
-from obelisk.env import rules
+from obelisk.env import observation
 
 
 def simulator_like(env: GridWorldEnv, seed: int, rewards=None) -> GridWorldEnv:
@@ -223,7 +223,7 @@ class ThinkingEnv(EnvBase):
         if self.recorder is not None:
             self.recorder.step(
                 trial,
-                rules.binary_observation(source.world),
+                observation.binary_observation(source.world),
                 truth.world,
                 perceived.view(-1, 1),
                 true_reward.view(-1, 1),

@@ -8,7 +8,8 @@ from tensordict import TensorDict
 from torchrl.envs.utils import check_env_specs
 
 from maps import random_tasks
-from obelisk.env import INIT_STATE, GridWorldEnv, WithheldTaskError, rules
+from obelisk.env import INIT_STATE, GridWorldEnv, WithheldTaskError
+from obelisk.env import observation
 from obelisk.env import cells as C
 from obelisk.env.gridworld import action_index
 from obelisk.tasks import Task, test_task
@@ -109,7 +110,7 @@ def test_reset_from_another_envs_initial_state():
     target = GridWorldEnv([corner], replicas=6, seed=9)
     td = target.reset(TensorDict({INIT_STATE: source.initial_state()}, batch_size=[6]))
     assert [target.render(i) for i in range(6)] == [source.render(i) for i in range(6)]
-    assert torch.equal(td["binary_obs"], rules.binary_observation(source.world))
+    assert torch.equal(td["binary_obs"], observation.binary_observation(source.world))
     assert torch.equal(target.angel_door_open(), source.angel_door_open())
     assert torch.equal(target._doors, source._doors)
     step_all(target, 2)  # down onto the killer: the given world is the one played

@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 from maps import CODES
 from obelisk.env import cells as C
 from obelisk.env import rules
+from obelisk.env import observation
 from obelisk.env.rules import Dynamics, Rewards, World
 
 REWARDS = Rewards(zombie_killed=2.0, zombie_killed_by_angel=3.0, cow_killed=1.0, fruit=4.0, zombie_touch=-4.0)
@@ -66,7 +67,7 @@ def test_counts_never_grow_agent_stays_single_stone_stays(world, actions, seed, 
 @given(worlds(), STEPS, st.integers(0, 2**31))
 def test_observation_planes_encode_the_grid(world, actions, seed):
     for _, after, _ in play(world, actions, seed, chase_p=0.5):
-        binary = rules.binary_observation(after)
+        binary = observation.binary_observation(after)
         planes = binary[:, : C.N_PLANES * 81].view(BATCH, C.N_PLANES, 81)
         assert set(binary.unique().tolist()) <= {0.0, 1.0}
         assert torch.equal(planes.sum(1), (after.grid.flatten(1) != C.EMPTY).float())  # <= 1 each

@@ -26,6 +26,7 @@ from torchrl.envs import EnvBase
 from obelisk.env import cells as C
 from obelisk.env import randomness
 from obelisk.env import rules
+from obelisk.env import observation
 from obelisk.env.agent_input import agent_fields, step_output
 from obelisk.env.rules import Dynamics, Rewards, World, fruit_eaten
 from obelisk.env.task import SYMBOL_OF, Task
@@ -82,9 +83,9 @@ def observe(
     """
     batch = world.grid.shape[0]
     obs = torch.empty(batch, C.OBS_SIZE, device=world.grid.device)
-    rules.binary_planes(world.grid, out=obs[:, : C.CARRIED_SLICE.start])
+    observation.binary_planes(world.grid, out=obs[:, : C.CARRIED_SLICE.start])
     tail = torch.cat(
-        [rules.carried_one_hot(world.carried), agent_fields(reward, action, t, max_steps, after_step)], dim=1
+        [observation.carried_one_hot(world.carried), agent_fields(reward, action, t, max_steps, after_step)], dim=1
     )
     obs[:, C.CARRIED_SLICE.start :] = tail
     return obs

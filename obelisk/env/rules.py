@@ -45,10 +45,7 @@ __all__ = [
     "agent_act",
     "agent_position",
     "angels_kill",
-    "binary_observation",
     "fruit_eaten",
-    "binary_planes",
-    "carried_one_hot",
     "mob_directions",
     "move_mobs",
     "sample_draws",
@@ -285,30 +282,3 @@ def step_counting_angel_kills(
     grid, kills = _angels_kill(padded, world.grid.numel())
     reward = reward + kills * rewards.zombie_killed_by_angel + _touches(grid, agent) * rewards.zombie_touch
     return world._replace(grid=grid.view_as(world.grid)), reward.clamp_(-10.0, 10.0), kills
-
-
-def binary_planes(grid: torch.Tensor, out: torch.Tensor) -> torch.Tensor:
-    """Fill ``out`` (``[B, 810]`` float32, may be a view) with the one-hot planes of cell codes 1..10."""
-    batch = grid.shape[0]
-    codes = layout(batch, grid.device).plane_codes
-    planes = out.view(batch, C.N_PLANES, C.N_CELLS)
-    # float == float into float runs vectorised; uint8 compares into float do not.
-    return torch.eq(grid.reshape(batch, 1, C.N_CELLS).float(), codes.view(1, -1, 1), out=planes)
-
-
-def carried_one_hot(carried: torch.Tensor) -> torch.Tensor:
-    """``[B, 6]`` float32 one-hot of the carried block over ``cells.BLOCKS`` (zeros for none)."""
-    return layout(carried.shape[0], carried.device).carried_rows.index_select(0, carried.long())
-
-
-def binary_observation(world: World, out: torch.Tensor | None = None) -> torch.Tensor:
-    """The 816 binary values of ``cells`` (planes then carried one-hot), float32 ``[B, 816]``.
-
-    ``out``: a ``[B, 816]`` float32 tensor (or view, e.g. the head of the agent input) to fill.
-    """
-    batch = world.grid.shape[0]
-    if out is None:
-        out = torch.empty(batch, C.BINARY_SIZE, device=world.grid.device)
-    binary_planes(world.grid, out[:, : C.CARRIED_SLICE.start])
-    out[:, C.CARRIED_SLICE] = carried_one_hot(world.carried)
-    return out

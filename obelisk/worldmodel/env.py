@@ -28,7 +28,7 @@ from torchrl.envs import EnvBase
 
 from obelisk.env import cells as C
 from obelisk.env import randomness
-from obelisk.env import rules
+from obelisk.env import observation
 from obelisk.env.agent_input import env_output
 from obelisk.env.gridworld import INIT_STATE, GridWorldEnv
 from obelisk.env.rules import World
@@ -122,7 +122,7 @@ class WorldModelEnv(EnvBase):
         start = start.select("grid", "carried", "regrow", "doors")
         mask = None if tensordict is None else tensordict.get("_reset", None)
         mask = None if mask is None else mask.view(-1).to(self.device)
-        true_obs = rules.binary_observation(World(start["grid"], start["carried"], start["regrow"]))
+        true_obs = observation.binary_observation(World(start["grid"], start["carried"], start["regrow"]))
         self._obs = masked(mask, true_obs, self._obs)
         self._t = masked(mask, torch.zeros_like(self._t), self._t)
         self._state = tuple(masked(mask, torch.zeros_like(s), s, dim=1) for s in self._state)
