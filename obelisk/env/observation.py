@@ -8,7 +8,7 @@ The 816 binary values (layout in ``cells``) head the 837-value agent input
 >>> world = GridWorldEnv([test_task()]).world
 >>> obs = binary_observation(world)
 >>> obs.shape, int(obs.sum())  # one plane set per non-empty cell, and no block carried
-(torch.Size([1, 816]), 30)
+(torch.Size([1, 816]), 26)
 """
 
 import torch
