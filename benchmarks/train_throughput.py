@@ -14,9 +14,11 @@ sparse product over a recorded episode's (sparse) observations, the network as t
 (``overhead_vs_sparse_network``). The breakdown says where the rest goes, and what the LSTM
 kernel of the dense pass changes (PyTorch's own against oneDNN's, PyTorch's CPU default).
 ``policy_alone_s``: the plain policy's 120 sequential steps on a recorded episode, without the env.
-Like ``run.py``, it first calls ``obelisk.memory.keep_freed_blocks()``.
+Like ``run.py``, it first calls ``obelisk.memory.keep_freed_blocks()``. ``--egocentric-radius r``
+times an agent whose grid is re-centred on it (``agent.net.egocentric_radius``; 0, the default: the
+paper's flat input).
 
-    python benchmarks/train_throughput.py [--preset cpu] [--iterations 3] [--threads 2]
+    python benchmarks/train_throughput.py [--preset cpu] [--iterations 3] [--threads 2] [--egocentric-radius 0]
 """
 
 import argparse
@@ -144,13 +146,21 @@ def main():
     parser.add_argument("--preset", default="cpu")
     parser.add_argument("--iterations", type=int, default=3)
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--egocentric-radius", type=int, default=0)
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     keep_freed_blocks()  # as run.py: every variant and the bare network reuse freed pages
     scratch = tempfile.mkdtemp(prefix="obelisk-bench-")  # a run directory nothing is kept in
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
         cfg = compose(
-            "config", overrides=[f"preset={args.preset}", "thinking=simulator", "logger=none", f"run_dir={scratch}"]
+            "config",
+            overrides=[
+                f"preset={args.preset}",
+                "thinking=simulator",
+                "logger=none",
+                f"run_dir={scratch}",
+                f"agent.net.egocentric_radius={args.egocentric_radius}",
+            ],
         )
     trainer = AgentTrainer(cfg, os.path.join(scratch, "unused.pt"))
     agent, batch = trainer.agent, trainer.pool.n_tasks * trainer.pool.replicas
@@ -186,7 +196,10 @@ def main():
         ("  the same with oneDNN's LSTM kernel", network_kernels["onednn"]),
         ("  sparse product, recorded observations", network_sparse),
     ]
-    print(f"batch {batch}, hidden {agent.hidden_size}, {steps} steps, {args.threads} threads")
+    print(
+        f"batch {batch}, hidden {agent.hidden_size}, egocentric radius {args.egocentric_radius}, {steps} steps, "
+        f"{args.threads} threads"
+    )
     for name, seconds in rows:
         print(f"{name:<52} {seconds:8.3f} s")
     print(
@@ -194,6 +207,7 @@ def main():
             {
                 "batch": batch,
                 "hidden": agent.hidden_size,
+                "egocentric_radius": args.egocentric_radius,
                 "threads": args.threads,
                 "iteration_s": round(iteration, 4),
                 "network_fwd_bwd_s": round(network, 4),
