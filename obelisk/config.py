@@ -63,6 +63,7 @@ AT_LEAST_ONE = (
 AT_LEAST_ZERO = (
     "curriculum.pretrain_episodes",
     "curriculum.keep_starting",
+    "curriculum.fresh_tasks",
     "curriculum.warmup_episodes",
     "agent.loss.entropy_coeff",
     "agent.loss.critic_coeff",
@@ -80,6 +81,7 @@ ABOVE_ZERO = (
 RANGES = {
     "env.dynamics.zombie_chase_p": (0, 1),
     "curriculum.replace_fraction": (0, 1),
+    "curriculum.fresh_rooms": (0, 1),
     "agent.loss.gamma": (0, 1),
     "agent.loss.lmbda": (0, 1),
     "worldmodel.sizes.latent_bits": (1, 16),  # P's softmax has 2**latent_bits logits

@@ -72,6 +72,10 @@ class TaskPool:
             cheaper; None: as in training). The trainer reads it; the pool only keeps it.
             ``experiment=research/staged`` warms up 400 episodes without thinking (0.9 s an episode on
             the 2-core CPU, against about 2.8 s with it; ``docs/findings.md``, 075b051).
+        random_flip: mirror each training env's task left-right with p 0.5 (the trainer's env does it).
+        fresh_tasks: the last ``fresh_tasks`` slots hold new random tasks every training episode
+            (``refresh``), from pre-training on, and no generation event replaces them; 0: none (the paper).
+        fresh_rooms: the probability that a fresh task has rooms (stone walls, a diggable door).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
@@ -90,6 +94,8 @@ class TaskPool:
         warmup_tasks: Sequence[str] | None = None,
         warmup_thinking: str | None = None,
         random_flip: bool = False,
+        fresh_tasks: int = 0,
+        fresh_rooms: float = 0.5,
         seed: int = 0,
     ):
         if baseline not in BASELINES:
@@ -101,6 +107,11 @@ class TaskPool:
             )
         if not 0 <= keep_starting <= n_tasks:
             raise ValueError(f"curriculum.keep_starting={keep_starting} must be between 0 and n_tasks={n_tasks}")
+        if not 0 <= fresh_tasks <= n_tasks - keep_starting or not 0 <= fresh_rooms <= 1:
+            raise ValueError(
+                f"curriculum.fresh_tasks={fresh_tasks} must be between 0 and n_tasks - keep_starting="
+                f"{n_tasks - keep_starting}, and curriculum.fresh_rooms={fresh_rooms} between 0 and 1"
+            )
         if not 0 <= warmup_episodes <= pretrain_episodes or (warmup_episodes and not warmup_tasks):
             raise ValueError(
                 f"curriculum.warmup_episodes={warmup_episodes} needs warmup_tasks and must be "
@@ -112,6 +123,7 @@ class TaskPool:
         self.withheld = tuple(str(name) for name in (withheld or ()))  # hydra gives a ListConfig
         self.guarded = withheld_combinations(self.withheld)  # and every benchmark family's
         self.random_flip = bool(random_flip)  # mirror each training env's task with p 0.5 per episode
+        self.fresh_tasks, self.fresh_rooms = int(fresh_tasks), float(fresh_rooms)
         self.rng = torch.Generator().manual_seed(int(seed))
         self.tasks: list[Task] = []
         self.set_tasks(tile(library.starting_tasks(starting_tasks), n_tasks))
@@ -120,6 +132,7 @@ class TaskPool:
         check_not_withheld(self.warmup, self.guarded)
         self.scores = torch.full((n_tasks,), float("nan"))  # NaN: not scored yet
         self.generated = 0  # candidates drawn so far, for unique names
+        self.refreshed = 0  # fresh tasks drawn so far
         self.history: list[dict] = []
 
     def set_tasks(self, tasks: Sequence[Task]) -> None:
@@ -149,6 +162,25 @@ class TaskPool:
         """
         since = episode - self.pretrain_episodes
         return since >= 0 and since % self.generate_every == 0
+
+    def refresh(self) -> None:
+        """Redraw the last ``fresh_tasks`` slots from the generator (rooms with p ``fresh_rooms``).
+
+        The trainer calls it before every training episode after the warm-up, so that those
+        slots never show the same map twice and no skill learnt there can be a habit of one map.
+
+        >>> pool = TaskPool(n_tasks=4, replicas=1, fresh_tasks=2, fresh_rooms=1.0)
+        >>> pool.refresh(); first = pool.tasks[2:]
+        >>> pool.refresh(); [t.name for t in pool.tasks], pool.tasks[2:] != first
+        (['pick_and_drop', 'kill_zombies', 'fresh2', 'fresh3'], True)
+        """
+        if not self.fresh_tasks:
+            return
+        tasks = random_tasks(self.fresh_tasks, self.rng, withheld=self.guarded, p_rooms=self.fresh_rooms)
+        start = self.n_tasks - self.fresh_tasks
+        for i, task in enumerate(tasks):
+            self.tasks[start + i] = with_fields(task, name=f"fresh{self.refreshed + i}")
+        self.refreshed += self.fresh_tasks
 
     # -- generation and selection ----------------------------------------------
     def generate(self, n: int | None = None) -> list[Task]:
@@ -224,9 +256,10 @@ class TaskPool:
             )
         check_not_withheld(candidates, self.guarded)
         fraction = self.replace_fraction if fraction is None else fraction
-        k = min(round(fraction * self.n_tasks), len(candidates), self.n_tasks - self.keep_starting)
+        evolving = range(self.keep_starting, self.n_tasks - self.fresh_tasks)
+        k = min(round(fraction * self.n_tasks), len(candidates), len(evolving))
         ranked = torch.argsort(current, stable=True).tolist()
-        worst = [slot for slot in ranked if slot >= self.keep_starting][:k]
+        worst = [slot for slot in ranked if slot in evolving][:k]
         best = torch.argsort(candidate_scores, descending=True, stable=True)[:k].tolist()
         self.history.append(
             {
@@ -257,6 +290,7 @@ class TaskPool:
             "scores": self.scores.clone(),
             "history": [dict(e) for e in self.history],
             "generated": self.generated,
+            "refreshed": self.refreshed,
             "rng_state": self.rng.get_state(),
             "withheld": list(self.withheld),
         }
@@ -280,4 +314,5 @@ class TaskPool:
         self.scores = torch.as_tensor(state["scores"], dtype=torch.float32).clone()
         self.history = [dict(e) for e in state["history"]]
         self.generated = int(state["generated"])
+        self.refreshed = int(state.get("refreshed", 0))
         self.rng.set_state(state["rng_state"])

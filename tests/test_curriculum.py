@@ -285,3 +285,44 @@ def test_the_state_dict_keeps_angel_kill_scales_of_the_cursed_twins():
     restored.load_state_dict(pool.state_dict())
     assert [t.angel_kill_scale for t in restored.tasks] == [1.0, -1.0]
     assert restored.tasks[1].rows == starting_tasks(names[:1])[0].rows
+
+
+def test_fresh_slots_are_redrawn_every_refresh_never_evolve_and_hold_no_family_combination():
+    from obelisk.tasks.families.suite import withheld_combinations
+
+    pool = TaskPool(n_tasks=6, replicas=1, keep_starting=2, fresh_tasks=2, fresh_rooms=1.0)
+    seen, rooms = set(), 0
+    for _ in range(50):
+        pool.refresh()
+        fresh = pool.tasks[4:]
+        assert all(t.name.startswith("fresh") for t in fresh) and [t.name for t in pool.tasks[:4]] == [
+            t.name for t in tile(starting_tasks(), 4)
+        ]
+        rooms += sum(t.contains_all(("stone", "diggable")) for t in fresh)
+        for combo in withheld_combinations(DEFAULT_WITHHELD):
+            assert not any(t.contains_all(combo) for t in fresh)
+        seen.update(t.rows for t in fresh)
+    # fresh_rooms=1: every task is drawn with rooms; armoury's guard (diggable + pickable + killer)
+    # takes the door away from a few
+    assert len(seen) == 100 and rooms >= 85
+    candidates = random_tasks(6, torch.Generator().manual_seed(1), withheld=pool.guarded)
+    slots = pool.replace(torch.zeros(6), candidates, torch.ones(6), fraction=1.0)
+    assert slots == [2, 3]  # only the evolving slots: not the kept ones, not the fresh ones
+
+
+def test_fresh_tasks_resume_where_they_left_off():
+    pool = TaskPool(n_tasks=4, replicas=1, fresh_tasks=2, seed=3)
+    pool.refresh()
+    state = pool.state_dict()
+    pool.refresh()
+    expected = [t.rows for t in pool.tasks[2:]]
+    resumed = TaskPool(n_tasks=4, replicas=1, fresh_tasks=2, seed=0)
+    resumed.load_state_dict(state)
+    resumed.refresh()
+    assert [t.rows for t in resumed.tasks[2:]] == expected and resumed.tasks[3].name == "fresh3"
+
+
+@pytest.mark.parametrize("settings", [dict(fresh_tasks=3, keep_starting=2), dict(fresh_tasks=1, fresh_rooms=1.5)])
+def test_fresh_tasks_out_of_range_are_refused(settings):
+    with pytest.raises(ValueError, match="curriculum.fresh_tasks"):
+        TaskPool(n_tasks=4, replicas=1, **settings)

@@ -174,3 +174,13 @@ def test_experiment_twins_orchards_egocentric_is_twins_orchards_with_a_9x9_egoce
     assert egocentric.agent.net.egocentric_radius == 4 and orchards.agent.net.egocentric_radius == 0
     egocentric.agent.net.egocentric_radius = 0
     assert egocentric == orchards  # nothing else differs
+
+
+def test_experiment_fresh_rooms_egocentric_is_zero_shot_with_five_fresh_room_tasks_and_a_9x9_window():
+    zero_shot = compose_config("run_dir=unused", "experiment=zero_shot")
+    fresh = compose_config("run_dir=unused", "experiment=research/fresh_rooms_egocentric")
+    changed = (fresh.curriculum.fresh_tasks, fresh.curriculum.fresh_rooms, fresh.agent.net.egocentric_radius)
+    assert changed == (5, 1.0, 4)
+    assert zero_shot.curriculum.fresh_tasks == 0 and fresh.curriculum.keep_starting == 10
+    fresh.curriculum.fresh_tasks, fresh.curriculum.fresh_rooms, fresh.agent.net.egocentric_radius = 0, 0.5, 0
+    assert fresh == zero_shot  # nothing else differs

@@ -281,3 +281,12 @@ def test_training_time_evaluation_plays_validation_maps_only(smoke_cfg, tmp_path
     test = {m.task.rows for f in FAMILIES.values() for m in f.split("test")} | {test_task().rows}
     assert rows and rows <= validation and not rows & test
     assert {f"eval/{name}_solved" for name in FAMILIES} <= set(metrics)
+
+
+def test_each_training_episode_plays_new_fresh_tasks(smoke_cfg, tmp_path):
+    trainer = AgentTrainer(smoke_cfg("curriculum.fresh_tasks=2"), str(tmp_path / "a.pt"))
+    trainer.step()
+    first = [t.name for t in trainer._env_tasks[0]]  # what the env was built with
+    trainer.step()
+    second = [t.name for t in trainer._env_tasks[0]]  # what the env was built with
+    assert first[:8] == second[:8] and first[8:] == ["fresh0", "fresh1"] and second[8:] == ["fresh2", "fresh3"]

@@ -106,6 +106,8 @@ class AgentTrainer:
     # -- one episode, one generation event -------------------------------------
     def train_episode(self) -> dict:
         keep_graph = self.cfg.agent.loss.gradient == "rollout"
+        if not self.pool.in_warmup(self.episode):
+            self.pool.refresh()
         rollout = self._play(
             self.pool.tasks_for(self.episode), self._episode_seed(self.episode), reuse=True, grad=keep_graph
         )
