@@ -22,7 +22,7 @@ from obelisk.tasks import test_task
 from obelisk.train.logging import postfix, trim_scalar_logs
 from obelisk.train.resume import agent_optim_state, settings
 from obelisk.train.keep import CheckpointRule
-from obelisk.train.loss import make_loss, reduce_losses, standardize_per_task
+from obelisk.train.loss import loss_reward, make_loss, reduce_losses, write_advantage
 from obelisk.train.metrics import evaluation_metrics
 
 
@@ -151,32 +151,11 @@ class AgentTrainer:
         )
 
     def _loss_reward(self, rollout) -> torch.Tensor:
-        """The reward the loss sees: the real trial's, plus ``imagined_reward_coeff`` times what the
-        imagined trials showed (the perceived reward; in the real trial it equals the reward, so
-        the real trial is counted once). The paper's coefficient is 0; not in the paper."""
-        reward, coeff = rollout["next", "reward"], self.cfg.agent.loss.get("imagined_reward_coeff", 0.0)
-        return reward + coeff * (rollout["next", "perceived_reward"] - reward) if coeff else reward
+        return loss_reward(rollout, self.cfg.agent.loss.get("imagined_reward_coeff", 0.0))
 
     def _write_advantage(self, rollout) -> None:
-        """Write ``advantage`` and ``value_target``, computed without a graph, where A2CLoss reads them.
-
-        Left to itself, A2CLoss runs its value estimator on the rollout with the critic's
-        parameters detached, but the critic's input ``embed`` comes from the LSTM that the actor
-        shares: the advantage then carries the LSTM's graph, and the policy loss
-        ``-(log_prob * advantage)`` pushes the LSTM to change every state's value, a gradient
-        thousands of times larger than the policy's own (``scripts/advantage_graph.py``).
-        """
-        with torch.no_grad():
-            values = (
-                rollout.select("embed", ("next", "embed"), ("next", "reward"), ("next", "done"), ("next", "terminated"))
-                .detach()
-                .clone()
-            )
-            self.loss.value_estimator(values)
-        advantage, target = values["advantage"], values["value_target"]
-        if self.cfg.agent.loss.get("per_task_advantage", False):
-            advantage = standardize_per_task(advantage, self.pool.replicas)
-        rollout["advantage"], rollout["value_target"] = advantage, target
+        per_task = self.cfg.agent.loss.get("per_task_advantage", False)
+        write_advantage(rollout, self.loss.value_estimator, self.pool.replicas if per_task else None)
 
     def _score_tasks(self, tasks, stream: int) -> torch.Tensor:
         """Scores of ``tasks`` from one episode without gradient (two with the blank baseline)."""

@@ -1,6 +1,7 @@
 """The agent's loss: TorchRL's A2C loss with the configured advantage estimator, the
-per-task advantage standardisation (``agent.loss.per_task_advantage``) and the imagined
-trials' own entropy bonus (``agent.loss.imagined_entropy_scale``)."""
+advantage computed without the LSTM's graph, the per-task advantage standardisation
+(``agent.loss.per_task_advantage``), the imagined trials' own entropy bonus
+(``agent.loss.imagined_entropy_scale``) and reward (``agent.loss.imagined_reward_coeff``)."""
 
 import torch
 from torchrl.objectives import A2CLoss, ValueEstimators
@@ -63,3 +64,33 @@ def reduce_losses(losses, imagined_steps: int, imagined_entropy_scale: float) ->
                 value = value * weight
             out[key] = value.mean()
     return out
+
+
+def loss_reward(rollout, imagined_reward_coeff: float = 0.0) -> torch.Tensor:
+    """The reward the loss sees: the real trial's, plus ``imagined_reward_coeff`` times what the
+    imagined trials showed (the perceived reward; in the real trial it equals the reward, so
+    the real trial is counted once). The paper's coefficient is 0; not in the paper."""
+    reward = rollout["next", "reward"]
+    if not imagined_reward_coeff:
+        return reward
+    return reward + imagined_reward_coeff * (rollout["next", "perceived_reward"] - reward)
+
+
+def write_advantage(rollout, value_estimator, per_task_replicas: int | None = None) -> None:
+    """Write ``advantage`` and ``value_target``, computed without a graph, where A2CLoss reads them;
+    standardised per task of ``per_task_replicas`` envs when given.
+
+    Left to itself, A2CLoss runs its value estimator on the rollout with the critic's
+    parameters detached, but the critic's input ``embed`` comes from the LSTM that the actor
+    shares: the advantage then carries the LSTM's graph, and the policy loss
+    ``-(log_prob * advantage)`` pushes the LSTM to change every state's value, a gradient
+    thousands of times larger than the policy's own (``scripts/advantage_graph.py``).
+    """
+    keys = ("embed", ("next", "embed"), ("next", "reward"), ("next", "done"), ("next", "terminated"))
+    with torch.no_grad():
+        values = rollout.select(*keys).detach().clone()
+        value_estimator(values)
+    advantage = values["advantage"]
+    if per_task_replicas:
+        advantage = standardize_per_task(advantage, per_task_replicas)
+    rollout["advantage"], rollout["value_target"] = advantage, values["value_target"]
