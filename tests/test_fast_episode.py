@@ -10,7 +10,8 @@ from obelisk.env import GridWorldEnv
 from obelisk.episode import LOSS_KEYS, evaluate, play, thinking_env
 from obelisk.schema import ProbesConfig, ThinkingConfig
 from obelisk.tasks import test_task
-from obelisk.thinking import ThinkingEnv, simulator_like
+from obelisk.imagination import simulator_like
+from obelisk.thinking import ThinkingEnv
 from obelisk.train.agent import AgentTrainer
 
 KEYS = LOSS_KEYS + (("next", "true_reward"),)

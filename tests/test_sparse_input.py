@@ -7,7 +7,8 @@ from obelisk.agent.sparse import SparseInputProduct, sparse_lstm
 from obelisk.env import GridWorldEnv
 from obelisk.episode import LOSS_KEYS, play
 from obelisk.tasks import test_task
-from obelisk.thinking import ThinkingEnv, simulator_like
+from obelisk.imagination import simulator_like
+from obelisk.thinking import ThinkingEnv
 from obelisk.train.agent import AgentTrainer
 
 

@@ -9,7 +9,8 @@ from obelisk.env import cells as C
 from obelisk.tasks import Task, test_task
 from obelisk.episode import thinking_env
 from obelisk.schema import ProbesConfig, ThinkingConfig
-from obelisk.thinking import ThinkingEnv, make_thinking_env, simulator_like
+from obelisk.imagination import simulator_like
+from obelisk.thinking import ThinkingEnv, make_thinking_env
 
 # An angel and a zombie walled in side by side: the angel kills the zombie on step 1
 # whatever the mobs draw, in every trial.

@@ -29,7 +29,8 @@ from obelisk.env import GridWorldEnv
 from obelisk.env import cells as C
 from obelisk.research.planned import PlannedSimulator
 from obelisk.schema import ThinkingConfig
-from obelisk.thinking import ThinkingEnv, imagination_for, imagined_rewards, simulator_kwargs
+from obelisk.imagination import imagination_for, imagined_rewards, simulator_kwargs
+from obelisk.thinking import ThinkingEnv
 
 
 class ProbedThinkingEnv(ThinkingEnv):

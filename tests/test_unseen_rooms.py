@@ -1,0 +1,52 @@
+"""scripts/unseen_rooms.py: rooms of fruit trees behind a diggable door, on maps of no training set."""
+
+import os
+import sys
+
+from obelisk.agent import load_agent
+from obelisk.env import GridWorldEnv
+from obelisk.env import cells as C
+from obelisk.episode import evaluate
+from obelisk.schema import ThinkingConfig
+from obelisk.tasks import test_task
+from obelisk.tasks.families.suite import withheld_combinations
+from obelisk.tasks.generate import DEFAULT_WITHHELD
+
+from conftest import ROOT
+
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from unseen_rooms import maps  # noqa: E402
+
+
+def _reachable(rows, passable) -> set:
+    """The cells the agent can walk onto over ``passable`` cells, or face from one of them."""
+    start = next((r, c) for r, row in enumerate(rows) for c, v in enumerate(row) if v == C.AGENT)
+    seen, faced, todo = {start}, set(), [start]
+    while todo:
+        r, c = todo.pop()
+        for n in ((r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)):
+            if 0 <= n[0] < C.SIZE and 0 <= n[1] < C.SIZE and n not in seen:
+                faced.add(rows[n[0]][n[1]])
+                if rows[n[0]][n[1]] in passable:
+                    seen.add(n)
+                    todo.append(n)
+    return faced
+
+
+def test_the_trees_are_reached_only_through_the_door_and_no_map_repeats_or_holds_a_family():
+    tasks = maps(40, seed=1)
+    assert len({t.rows for t in tasks}) == 40
+    for task in tasks:
+        assert not any(task.contains_all(combo) for combo in withheld_combinations(DEFAULT_WITHHELD))
+        assert sum(v == C.DIGGABLE for row in task.rows for v in row) == 1
+        walk = {C.EMPTY, C.AGENT, C.KILLER}
+        assert C.TREE not in _reachable(task.rows, walk) and C.KILLER in _reachable(task.rows, walk)
+        assert C.TREE in _reachable(task.rows, walk | {C.DIGGABLE})
+
+
+def test_on_the_rooms_nothing_costs_so_every_trial_reward_is_at_least_zero():
+    probe = GridWorldEnv([test_task()])
+    agent, _ = load_agent(os.path.join(ROOT, "checkpoints/cpu/agent.pt"), probe.observation_spec, probe.action_spec)
+    result = evaluate(agent, {}, ThinkingConfig(mode="simulator"), 64, 0, task=maps(8, seed=2))
+    assert result["n_envs"] == 64 and len(result["trial_reward"]) == 4
+    assert all(r >= 0 for r in result["trial_reward"])
