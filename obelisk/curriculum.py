@@ -25,10 +25,11 @@ from dataclasses import replace as with_fields
 
 import torch
 
-from obelisk.choices import BASELINES
+from obelisk.choices import BASELINES, FRESH_KINDS
 from obelisk.tasks.families.suite import withheld_combinations
 from obelisk.env.gridworld import check_not_withheld
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
+from obelisk.tasks.rooms import fruit_rooms
 from obelisk.tasks import library
 from obelisk.tasks.task import Task
 
@@ -75,7 +76,9 @@ class TaskPool:
         random_flip: mirror each training env's task left-right with p 0.5 (the trainer's env does it).
         fresh_tasks: the last ``fresh_tasks`` slots hold new random tasks every training episode
             (``refresh``), from pre-training on, and no generation event replaces them; 0: none (the paper).
-        fresh_rooms: the probability that a fresh task has rooms (stone walls, a diggable door).
+        fresh_rooms: the probability that a fresh random task has rooms (stone walls, a diggable door).
+        fresh_kind: what the fresh slots draw: ``random`` (the generator's tasks) or ``fruit_rooms``
+            (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
@@ -96,6 +99,7 @@ class TaskPool:
         random_flip: bool = False,
         fresh_tasks: int = 0,
         fresh_rooms: float = 0.5,
+        fresh_kind: str = "random",
         seed: int = 0,
     ):
         if baseline not in BASELINES:
@@ -107,6 +111,8 @@ class TaskPool:
             )
         if not 0 <= keep_starting <= n_tasks:
             raise ValueError(f"curriculum.keep_starting={keep_starting} must be between 0 and n_tasks={n_tasks}")
+        if fresh_kind not in FRESH_KINDS:
+            raise ValueError(f"curriculum.fresh_kind={fresh_kind!r} is unknown; choose from {', '.join(FRESH_KINDS)}")
         if not 0 <= fresh_tasks <= n_tasks - keep_starting or not 0 <= fresh_rooms <= 1:
             raise ValueError(
                 f"curriculum.fresh_tasks={fresh_tasks} must be between 0 and n_tasks - keep_starting="
@@ -123,7 +129,7 @@ class TaskPool:
         self.withheld = tuple(str(name) for name in (withheld or ()))  # hydra gives a ListConfig
         self.guarded = withheld_combinations(self.withheld)  # and every benchmark family's
         self.random_flip = bool(random_flip)  # mirror each training env's task with p 0.5 per episode
-        self.fresh_tasks, self.fresh_rooms = int(fresh_tasks), float(fresh_rooms)
+        self.fresh_tasks, self.fresh_rooms, self.fresh_kind = int(fresh_tasks), float(fresh_rooms), fresh_kind
         self.rng = torch.Generator().manual_seed(int(seed))
         self.tasks: list[Task] = []
         self.set_tasks(tile(library.starting_tasks(starting_tasks), n_tasks))
@@ -164,7 +170,8 @@ class TaskPool:
         return since >= 0 and since % self.generate_every == 0
 
     def refresh(self) -> None:
-        """Redraw the last ``fresh_tasks`` slots from the generator (rooms with p ``fresh_rooms``).
+        """Redraw the last ``fresh_tasks`` slots: random tasks (rooms with p ``fresh_rooms``) or fruit
+        rooms (``fresh_kind``).
 
         The trainer calls it before every training episode after the warm-up, so that those
         slots never show the same map twice and no skill learnt there can be a habit of one map.
@@ -176,7 +183,10 @@ class TaskPool:
         """
         if not self.fresh_tasks:
             return
-        tasks = random_tasks(self.fresh_tasks, self.rng, withheld=self.guarded, p_rooms=self.fresh_rooms)
+        if self.fresh_kind == "fruit_rooms":
+            tasks = fruit_rooms(self.fresh_tasks, self.rng)
+        else:
+            tasks = random_tasks(self.fresh_tasks, self.rng, withheld=self.guarded, p_rooms=self.fresh_rooms)
         start = self.n_tasks - self.fresh_tasks
         for i, task in enumerate(tasks):
             self.tasks[start + i] = with_fields(task, name=f"fresh{self.refreshed + i}")

@@ -326,3 +326,12 @@ def test_fresh_tasks_resume_where_they_left_off():
 def test_fresh_tasks_out_of_range_are_refused(settings):
     with pytest.raises(ValueError, match="curriculum.fresh_tasks"):
         TaskPool(n_tasks=4, replicas=1, **settings)
+
+
+def test_fresh_fruit_rooms_are_rooms_of_trees_behind_a_door_with_killers_outside():
+    pool = TaskPool(n_tasks=4, replicas=1, fresh_tasks=2, fresh_kind="fruit_rooms")
+    pool.refresh()
+    assert [t.name for t in pool.tasks[2:]] == ["fresh0", "fresh1"]
+    assert all(t.elements() == {"agent", "stone", "diggable", "fruit_tree", "killer"} for t in pool.tasks[2:])
+    with pytest.raises(ValueError, match="curriculum.fresh_kind='rooms' is unknown"):
+        TaskPool(n_tasks=4, replicas=1, fresh_kind="rooms")

@@ -184,3 +184,11 @@ def test_experiment_fresh_rooms_egocentric_is_zero_shot_with_five_fresh_room_tas
     assert zero_shot.curriculum.fresh_tasks == 0 and fresh.curriculum.keep_starting == 10
     fresh.curriculum.fresh_tasks, fresh.curriculum.fresh_rooms, fresh.agent.net.egocentric_radius = 0, 0.5, 0
     assert fresh == zero_shot  # nothing else differs
+
+
+def test_experiment_fresh_fruit_rooms_is_zero_shot_with_five_fresh_fruit_rooms():
+    zero_shot = compose_config("run_dir=unused", "experiment=zero_shot")
+    rooms = compose_config("run_dir=unused", "experiment=research/fresh_fruit_rooms")
+    assert (rooms.curriculum.fresh_tasks, rooms.curriculum.fresh_kind) == (5, "fruit_rooms")
+    rooms.curriculum.fresh_tasks, rooms.curriculum.fresh_kind = 0, "random"
+    assert rooms == zero_shot  # nothing else differs

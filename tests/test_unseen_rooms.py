@@ -44,6 +44,12 @@ def test_the_trees_are_reached_only_through_the_door_and_no_map_repeats_or_holds
         assert C.TREE in _reachable(task.rows, walk | {C.DIGGABLE})
 
 
+def test_the_first_room_of_seed_1_is_this_map():  # the probe's maps stay the same maps
+    assert maps(1, seed=1)[0].to_ascii() == (
+        ".....#TTT\n.....#TTT\n.....DTTT\n.....####\n.........\n.........\n.........\n......@..\n........X\n"
+    )
+
+
 def test_on_the_rooms_nothing_costs_so_every_trial_reward_is_at_least_zero():
     probe = GridWorldEnv([test_task()])
     agent, _ = load_agent(os.path.join(ROOT, "checkpoints/cpu/agent.pt"), probe.observation_spec, probe.action_spec)

@@ -22,8 +22,9 @@ starting_tasks: null   # names from obelisk/tasks/library.py and development.py,
 # nearly every starting task has one orientation: an agent trained without this opened the
 # unflipped test task's angel door in 0.687 of the envs and the mirrored one's in 0.001.
 random_flip: false
-# The last fresh_tasks slots hold new random tasks (the generator's, with rooms at p fresh_rooms)
-# every training episode, from pre-training on; no generation event replaces them. Not in the
-# paper: on its fixed starting maps a skill can be a habit of one map (docs/results.md).
+# The last fresh_tasks slots hold new tasks every training episode, from pre-training on; no
+# generation event replaces them. Not in the paper: on its fixed starting maps a skill can be a
+# habit of one map (docs/results.md).
 fresh_tasks: 0
-fresh_rooms: 0.5
+fresh_kind: random     # the generator's random tasks, or fruit_rooms (trees behind a diggable door, obelisk/tasks/rooms.py)
+fresh_rooms: 0.5       # the probability that a fresh random task has rooms
