@@ -31,7 +31,7 @@ from obelisk.env.gridworld import check_not_withheld
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
 from obelisk.tasks.rooms import fruit_rooms
 from obelisk.tasks import library
-from obelisk.tasks.task import Task
+from obelisk.tasks.task import Task, tasks_from_state, tasks_state
 
 
 def tile(tasks: Sequence[Task], n: int) -> list[Task]:
@@ -292,11 +292,7 @@ class TaskPool:
         """Everything to resume: tasks as ASCII (with names and reward scales), scores, history,
         the generator."""
         return {
-            "tasks": [t.to_ascii() for t in self.tasks],
-            "names": [t.name for t in self.tasks],
-            "reward_scales": [t.reward_scale for t in self.tasks],
-            "fruit_scales": [t.fruit_scale for t in self.tasks],
-            "angel_kill_scales": [t.angel_kill_scale for t in self.tasks],
+            **tasks_state(self.tasks),
             "scores": self.scores.clone(),
             "history": [dict(e) for e in self.history],
             "generated": self.generated,
@@ -307,20 +303,7 @@ class TaskPool:
 
     def load_state_dict(self, state: dict) -> None:
         """Restore a ``state_dict``; refuses tasks holding this pool's withheld combination."""
-        ones = [1.0] * len(state["tasks"])  # older checkpoints: all 1
-        scales = zip(
-            state.get("reward_scales", ones), state.get("fruit_scales", ones), state.get("angel_kill_scales", ones)
-        )
-        tasks = [
-            with_fields(
-                Task.from_ascii(text, name=name),
-                reward_scale=float(scale),
-                fruit_scale=float(fruit),
-                angel_kill_scale=float(angel),
-            )
-            for text, name, (scale, fruit, angel) in zip(state["tasks"], state["names"], scales)
-        ]
-        self.set_tasks(tasks)
+        self.set_tasks(tasks_from_state(state))
         self.scores = torch.as_tensor(state["scores"], dtype=torch.float32).clone()
         self.history = [dict(e) for e in state["history"]]
         self.generated = int(state["generated"])

@@ -7,6 +7,8 @@
 ['agent', 'angel', 'cow', 'diggable', 'killer', 'stone', 'zombie']
 """
 
+from dataclasses import replace
+
 from obelisk.env.task import SYMBOL_OF, SYMBOLS, Task  # noqa: F401  (re-exported)
 
 # The paper's test task: free the angels (top left) by digging their door with
@@ -60,3 +62,27 @@ def load_pool_file(path: str) -> list[Task]:
     if not isinstance(tasks, dict) or not tasks:
         raise ValueError(f"pool file {str(path)!r}: 'tasks' must map names to ASCII maps")
     return [Task.from_ascii(text, name=name) for name, text in tasks.items()]
+
+
+SCALES = ("reward_scale", "fruit_scale", "angel_kill_scale")  # the Task fields a map's text does not hold
+
+
+def tasks_state(tasks: list[Task]) -> dict:
+    """Tasks as plain lists (ASCII maps, names and each scale), for a checkpoint.
+
+    >>> twin = replace(test_task(), fruit_scale=-1.0)
+    >>> tasks_from_state(tasks_state([twin])) == [twin]
+    True
+    """
+    state = {"tasks": [t.to_ascii() for t in tasks], "names": [t.name for t in tasks]}
+    return state | {f"{field}s": [getattr(t, field) for t in tasks] for field in SCALES}
+
+
+def tasks_from_state(state: dict) -> list[Task]:
+    """The tasks of ``tasks_state``; a scale an older checkpoint lacks is 1."""
+    ones = [1.0] * len(state["tasks"])
+    scales = [state.get(f"{field}s", ones) for field in SCALES]
+    return [
+        replace(Task.from_ascii(text, name=name), **{field: float(v) for field, v in zip(SCALES, values)})
+        for text, name, *values in zip(state["tasks"], state["names"], *scales)
+    ]
