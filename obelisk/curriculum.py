@@ -74,8 +74,8 @@ class TaskPool:
             ``experiment=research/staged`` warms up 400 episodes without thinking (0.9 s an episode on
             the 2-core CPU, against about 2.8 s with it; ``docs/findings.md``, 075b051).
         random_flip: mirror each training env's task left-right with p 0.5 (the trainer's env does it).
-        fresh_tasks: the last ``fresh_tasks`` slots hold new random tasks every training episode
-            (``refresh``), from pre-training on, and no generation event replaces them; 0: none (the paper).
+        fresh_tasks: the last ``fresh_tasks`` slots hold new tasks (``fresh_kind``) every training
+            episode (``refresh``), from pre-training on, and no generation event replaces them; 0: none (the paper).
         fresh_rooms: the probability that a fresh random task has rooms (stone walls, a diggable door).
         fresh_kind: what the fresh slots draw: ``random`` (the generator's tasks) or ``fruit_rooms``
             (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside).
@@ -187,6 +187,7 @@ class TaskPool:
             tasks = fruit_rooms(self.fresh_tasks, self.rng)
         else:
             tasks = random_tasks(self.fresh_tasks, self.rng, withheld=self.guarded, p_rooms=self.fresh_rooms)
+        check_not_withheld(tasks, self.guarded)
         start = self.n_tasks - self.fresh_tasks
         for i, task in enumerate(tasks):
             self.tasks[start + i] = with_fields(task, name=f"fresh{self.refreshed + i}")
