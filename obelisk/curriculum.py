@@ -29,6 +29,7 @@ from obelisk.choices import BASELINES, FRESH_KINDS
 from obelisk.tasks.families.suite import withheld_combinations
 from obelisk.env.gridworld import check_not_withheld
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
+from obelisk.tasks.orchards import orchard_twins
 from obelisk.tasks.rooms import fruit_rooms
 from obelisk.tasks import library
 from obelisk.tasks.task import Task, tasks_from_state, tasks_state
@@ -77,8 +78,9 @@ class TaskPool:
         fresh_tasks: the last ``fresh_tasks`` slots hold new tasks (``fresh_kind``) every training
             episode (``refresh``), from pre-training on, and no generation event replaces them; 0: none (the paper).
         fresh_rooms: the probability that a fresh random task has rooms (stone walls, a diggable door).
-        fresh_kind: what the fresh slots draw: ``random`` (the generator's tasks) or ``fruit_rooms``
-            (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside).
+        fresh_kind: what the fresh slots draw: ``random`` (the generator's tasks), ``fruit_rooms``
+            (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside) or
+            ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
@@ -170,8 +172,8 @@ class TaskPool:
         return since >= 0 and since % self.generate_every == 0
 
     def refresh(self) -> None:
-        """Redraw the last ``fresh_tasks`` slots: random tasks (rooms with p ``fresh_rooms``) or fruit
-        rooms (``fresh_kind``).
+        """Redraw the last ``fresh_tasks`` slots: random tasks (rooms with p ``fresh_rooms``), fruit
+        rooms or orchard twins (``fresh_kind``).
 
         The trainer calls it before every training episode after the warm-up, so that those
         slots never show the same map twice and no skill learnt there can be a habit of one map.
@@ -185,6 +187,8 @@ class TaskPool:
             return
         if self.fresh_kind == "fruit_rooms":
             tasks = fruit_rooms(self.fresh_tasks, self.rng)
+        elif self.fresh_kind == "orchard_twins":
+            tasks = orchard_twins(self.fresh_tasks, self.rng)
         else:
             tasks = random_tasks(self.fresh_tasks, self.rng, withheld=self.guarded, p_rooms=self.fresh_rooms)
         check_not_withheld(tasks, self.guarded)

@@ -335,3 +335,19 @@ def test_fresh_fruit_rooms_are_rooms_of_trees_behind_a_door_with_killers_outside
     assert all(t.elements() == {"agent", "stone", "diggable", "fruit_tree", "killer"} for t in pool.tasks[2:])
     with pytest.raises(ValueError, match="curriculum.fresh_kind='rooms' is unknown"):
         TaskPool(n_tasks=4, replicas=1, fresh_kind="rooms")
+
+
+def test_fresh_orchard_twins_are_open_fruit_maps_fruit_or_poison_and_resume_with_their_scale():
+    pool = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind="orchard_twins", seed=3)
+    scales = []
+    for _ in range(5):
+        pool.refresh()
+        scales += [t.fruit_scale for t in pool.tasks[2:]]
+        assert all(t.elements() <= {"agent", "fruit_tree", "stone"} for t in pool.tasks[2:])
+    assert set(scales) == {-1.0, 1.0}
+    state = pool.state_dict()
+    pool.refresh()
+    resumed = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind="orchard_twins", seed=3)
+    resumed.load_state_dict(state)
+    resumed.refresh()
+    assert resumed.tasks == pool.tasks

@@ -192,3 +192,30 @@ def test_experiment_fresh_fruit_rooms_is_zero_shot_with_five_fresh_fruit_rooms()
     assert (rooms.curriculum.fresh_tasks, rooms.curriculum.fresh_kind) == (5, "fruit_rooms")
     rooms.curriculum.fresh_tasks, rooms.curriculum.fresh_kind = 0, "random"
     assert rooms == zero_shot  # nothing else differs
+
+
+def test_experiment_fresh_orchard_twins_is_twins_with_five_fresh_orchards_and_a_9x9_window():
+    twins = compose_config("run_dir=unused", "experiment=research/twins")
+    fresh = compose_config("run_dir=unused", "experiment=research/fresh_orchard_twins")
+    changed = (fresh.curriculum.fresh_tasks, fresh.curriculum.fresh_kind, fresh.agent.net.egocentric_radius)
+    assert changed == (5, "orchard_twins", 4)
+    fresh.curriculum.fresh_tasks, fresh.curriculum.fresh_kind, fresh.agent.net.egocentric_radius = 0, "random", 0
+    assert fresh == twins  # nothing else differs
+
+
+def test_drawn_orchards_never_draw_a_probe_map():
+    import os
+    import sys
+
+    import torch
+
+    from obelisk.tasks.orchards import orchard_twins
+
+    from conftest import ROOT
+
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    from lookalike_transfer import maps
+
+    probes = {t.rows for t in maps()}
+    drawn = orchard_twins(15000, torch.Generator().manual_seed(0))  # as many as 3000 episodes draw
+    assert not probes & {t.rows for t in drawn}

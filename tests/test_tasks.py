@@ -224,3 +224,22 @@ def test_the_side_map_files_are_the_test_task_as_drawn_and_mirrored():
     folder = Path(__file__).parents[1] / "docs/tasks"
     assert load_task_file(str(folder / "test_drawn.txt")).rows == test_task().rows
     assert load_task_file(str(folder / "test_mirrored.txt")).rows == test_task().flip_lr().rows
+
+
+def test_the_first_drawn_orchard_is_this_map_and_drawn_orchards_are_fruit_or_poison_at_even_odds():
+    import torch
+
+    from obelisk.tasks.orchards import STONES, TREES, orchard_twins
+
+    first = orchard_twins(1, torch.Generator().manual_seed(0))[0]
+    assert first.fruit_scale == 1.0 and first.to_ascii() == (
+        ".T..TT...\n..##.....\n.........\n.T.......\n..#......\n..@....T.\n.........\n.........\nT........\n"
+    )
+    drawn = orchard_twins(2000, torch.Generator().manual_seed(1))
+    counts = [
+        (sum(r.count(1) for r in t.rows), sum(r.count(9) for r in t.rows), sum(r.count(5) for r in t.rows))
+        for t in drawn
+    ]
+    assert all(a == 1 and TREES[0] <= n <= TREES[1] and STONES[0] <= s <= STONES[1] for a, n, s in counts)
+    assert 0.45 < sum(t.fruit_scale == -1.0 for t in drawn) / len(drawn) < 0.55
+    assert {t.fruit_scale for t in drawn} == {-1.0, 1.0}

@@ -5,7 +5,24 @@ on fruit maps it never trained on it does not (``scripts/lookalike_transfer.py``
 layouts (``experiment=research/twins_orchards``) ask whether the use becomes a skill when it pays on
 several maps. Fruit trees and stone only; none is built from a test, benchmark or probe map
 (``tests/test_research_recipes.py``).
+
+``orchard_twins`` draws such maps anew, each one fruit or poison at even odds, so that on them only an
+imagined taste says whether to eat (``curriculum.fresh_kind=orchard_twins``).
+
+>>> twins = orchard_twins(4, torch.Generator().manual_seed(0))
+>>> [t.name for t in twins], sorted({t.fruit_scale for t in twins})
+(['orchard0', 'orchard1', 'orchard2', 'orchard3'], [-1.0, 1.0])
 """
+
+from dataclasses import replace
+
+import torch
+
+from obelisk.env import cells as C
+from obelisk.tasks.task import Task
+
+TREES = (2, 8)  # the fewest and most fruit trees on a drawn orchard
+STONES = (0, 6)  # the fewest and most stone cells
 
 ORCHARD_ASCII = {
     # A diagonal of trees through the corners, the agent in the middle.
@@ -45,3 +62,21 @@ ORCHARD_ASCII = {
         T.T.T.T.T
     """,
 }
+
+
+def orchard_twin(generator: torch.Generator, name: str) -> Task:
+    """One open map of 2-8 fruit trees and 0-6 stones on random cells, the agent on another; its fruit
+    pays 1 or, at even odds, costs 1 (``Task.fruit_scale``), which nothing on the map shows."""
+    n_trees = int(torch.randint(TREES[0], TREES[1] + 1, (1,), generator=generator))
+    n_stones = int(torch.randint(STONES[0], STONES[1] + 1, (1,), generator=generator))
+    cells = torch.randperm(C.N_CELLS, generator=generator)[: 1 + n_trees + n_stones]
+    grid = torch.zeros(C.N_CELLS, dtype=torch.uint8)
+    grid[cells[0]], grid[cells[1 : 1 + n_trees]], grid[cells[1 + n_trees :]] = C.AGENT, C.TREE, C.STONE
+    poison = bool(torch.rand((), generator=generator) < 0.5)
+    rows = tuple(tuple(int(v) for v in row) for row in grid.view(C.SIZE, C.SIZE))
+    return replace(Task(rows, name=name), fruit_scale=-1.0 if poison else 1.0)
+
+
+def orchard_twins(n: int, generator: torch.Generator, prefix: str = "orchard") -> list[Task]:
+    """``n`` drawn orchards named ``f"{prefix}{i}"``; deterministic given ``generator``."""
+    return [orchard_twin(generator, f"{prefix}{i}") for i in range(n)]
