@@ -70,7 +70,7 @@ def maps() -> list[Task]:
     return starting_tasks(["fruit_trees"]) + [Task.from_ascii(text, name=name) for name, text in NEW_MAPS.items()]
 
 
-def real_trial(agent, task: Task, n_envs: int, seed: int) -> dict:
+def real_trial(agent, task: Task | list[Task], n_envs: int, seed: int) -> dict:
     """The real trial's reward (and s.e.) under each condition, and the thinking value."""
     out = {}
     for name, thinking in CONDITIONS.items():

@@ -1,0 +1,66 @@
+"""Does the agent use an imagined taste on orchards it never saw? Drawn fruit maps, each fruit and poison.
+
+Each map is an orchard of ``obelisk.tasks.orchards`` (2 to 8 fruit trees and 0 to 6 stones on random
+cells), drawn from ``--map-seed``, not the training pool's stream. All are played twice: as fruit (a
+fruit pays 1) and as poison (it costs 1), the same observations either way, so only tasting tells
+them apart, and an imagined trial tastes for free. An agent that uses what it imagined eats less of
+the poison after simulator thinking than after blank or no thinking, and no less of the fruit. For
+each twin it prints the real-trial reward under each condition and the thinking value (simulator
+minus the better control, with its standard error), then one JSON line. An agent trained with
+``curriculum.fresh_kind=orchard_twins`` draws orchards of this kind, so for it these are new layouts of
+a trained kind; ``scripts/lookalike_transfer.py`` holds hand-drawn maps of no training set.
+
+    python scripts/unseen_orchards.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1]
+"""
+
+import argparse
+import dataclasses
+import json
+import os
+import sys
+
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from lookalike_transfer import real_trial  # noqa: E402  simulator, blank and no thinking
+
+from obelisk.agent.checkpoint import load_agent  # noqa: E402
+from obelisk.env import GridWorldEnv  # noqa: E402
+from obelisk.tasks import Task, test_task  # noqa: E402
+from obelisk.tasks.orchards import orchard_twins  # noqa: E402
+
+TWINS = {"fruit": 1.0, "poison": -1.0}
+
+
+def maps(n: int, seed: int, twin: str) -> list[Task]:
+    """``n`` drawn orchards (deterministic given ``seed``), all as the ``twin`` (fruit or poison)."""
+    drawn = orchard_twins(n, torch.Generator().manual_seed(seed))
+    return [dataclasses.replace(t, fruit_scale=TWINS[twin], name=f"{t.name}/{twin}") for t in drawn]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--agent", default="checkpoints/cpu/agent.pt")
+    parser.add_argument("--envs", type=int, default=1000)
+    parser.add_argument("--maps", type=int, default=50)
+    parser.add_argument("--map-seed", type=int, default=1)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--threads", type=int, default=2)
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    probe = GridWorldEnv([test_task()])
+    agent, _ = load_agent(args.agent, probe.observation_spec, probe.action_spec)
+    rows = {}
+    print(f"{'twin':<8}{'simulator':>10}{'blank':>8}{'none':>8}{'value':>8}{'s.e.':>7}")
+    for twin in TWINS:
+        rows[twin] = r = real_trial(agent, maps(args.maps, args.map_seed, twin), args.envs, args.seed)
+        print(
+            f"{twin:<8}{r['simulator']['reward']:>10.3f}{r['blank']['reward']:>8.3f}"
+            f"{r['none']['reward']:>8.3f}{r['thinking_value']:>8.3f}{r['thinking_value_se']:>7.3f}"
+        )
+    print(json.dumps({"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs, **rows}))
+
+
+if __name__ == "__main__":
+    main()
