@@ -71,11 +71,12 @@ def maps() -> list[Task]:
 
 
 def real_trial(agent, task: Task | list[Task], n_envs: int, seed: int) -> dict:
-    """The real trial's reward (and s.e.) under each condition, and the thinking value."""
+    """The real trial's reward (and s.e.) under each condition, every trial's, and the thinking value."""
     out = {}
     for name, thinking in CONDITIONS.items():
         result = evaluate(agent, {}, thinking, n_envs, seed, task=task)
-        out[name] = {"reward": round(result["trial_reward"][-1], 4), "se": round(result["trial_reward_se"][-1], 4)}
+        trials = [round(r, 4) for r in result["trial_reward"]]  # the imagined trials', then the real one's
+        out[name] = {"reward": trials[-1], "se": round(result["trial_reward_se"][-1], 4), "trials": trials}
     best = max(("blank", "none"), key=lambda name: out[name]["reward"])
     out["thinking_value"] = round(out["simulator"]["reward"] - out[best]["reward"], 4)
     out["thinking_value_se"] = round(math.hypot(out["simulator"]["se"], out[best]["se"]), 4)

@@ -6,7 +6,8 @@ fruit pays 1) and as poison (it costs 1), the same observations either way, so o
 them apart, and an imagined trial tastes for free. An agent that uses what it imagined eats less of
 the poison after simulator thinking than after blank or no thinking, and no less of the fruit. For
 each twin it prints the real-trial reward under each condition and the thinking value (simulator
-minus the better control, with its standard error), then one JSON line. An agent trained with
+minus the better control, with its standard error), then each trial's reward after simulator thinking
+(how often the imagined trials taste), then one JSON line. An agent trained with
 ``curriculum.fresh_kind=orchard_twins`` draws orchards of this kind, so for it these are new layouts of
 a trained kind; ``scripts/lookalike_transfer.py`` holds hand-drawn maps of no training set.
 
@@ -59,6 +60,9 @@ def main() -> None:
             f"{twin:<8}{r['simulator']['reward']:>10.3f}{r['blank']['reward']:>8.3f}"
             f"{r['none']['reward']:>8.3f}{r['thinking_value']:>8.3f}{r['thinking_value_se']:>7.3f}"
         )
+    print("\nafter simulator thinking, reward: trials 1 / 2 / 3 / real")
+    for twin, r in rows.items():
+        print(f"{twin:<8}{' / '.join(f'{v:.3f}' for v in r['simulator']['trials'])}")
     print(json.dumps({"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs, **rows}))
 
 
