@@ -20,7 +20,7 @@ GRADIENTS = ("rollout", "recompute")  # how the loss gets the LSTM's graph (conf
 BASELINES = ("first_trial", "blank")  # a task's score: last trial minus this (obelisk.curriculum)
 # What the curriculum's fresh slots draw: the generator's random tasks, fruit rooms (obelisk.tasks.rooms),
 # or open fruit maps each fruit or poison at even odds (obelisk.tasks.orchards)
-FRESH_KINDS = ("random", "fruit_rooms", "orchard_twins")
+FRESH_KINDS = ("random", "fruit_rooms", "porous_rooms", "orchard_twins")
 ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or the most likely
 BINARISATIONS = ("threshold", "sample", "counts", "moves")  # D's output to bits (worldmodel.binarise)
 OBS_LOSSES = ("mse", "bce")  # the autoencoder's loss on the bits (worldmodel.train)

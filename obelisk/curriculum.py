@@ -79,7 +79,8 @@ class TaskPool:
             episode (``refresh``), from pre-training on, and no generation event replaces them; 0: none (the paper).
         fresh_rooms: the probability that a fresh random task has rooms (stone walls, a diggable door).
         fresh_kind: what the fresh slots draw: ``random`` (the generator's tasks), ``fruit_rooms``
-            (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside) or
+            (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside),
+            ``porous_rooms`` (the same, each wall cell a door at even odds, more killers) or
             ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
@@ -173,7 +174,7 @@ class TaskPool:
 
     def refresh(self) -> None:
         """Redraw the last ``fresh_tasks`` slots: random tasks (rooms with p ``fresh_rooms``), fruit
-        rooms or orchard twins (``fresh_kind``).
+        rooms, porous rooms or orchard twins (``fresh_kind``).
 
         The trainer calls it before every training episode after the warm-up, so that those
         slots never show the same map twice and no skill learnt there can be a habit of one map.
@@ -185,8 +186,8 @@ class TaskPool:
         """
         if not self.fresh_tasks:
             return
-        if self.fresh_kind == "fruit_rooms":
-            tasks = fruit_rooms(self.fresh_tasks, self.rng)
+        if self.fresh_kind in ("fruit_rooms", "porous_rooms"):
+            tasks = fruit_rooms(self.fresh_tasks, self.rng, porous=self.fresh_kind == "porous_rooms")
         elif self.fresh_kind == "orchard_twins":
             tasks = orchard_twins(self.fresh_tasks, self.rng)
         else:

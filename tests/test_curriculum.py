@@ -337,6 +337,31 @@ def test_fresh_fruit_rooms_are_rooms_of_trees_behind_a_door_with_killers_outside
         TaskPool(n_tasks=4, replicas=1, fresh_kind="rooms")
 
 
+def test_fresh_porous_rooms_have_more_doors_and_killers_than_fruit_rooms_and_resume_exactly():
+    def doors_and_killers(kind: str) -> tuple[int, int]:
+        pool = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind=kind, seed=5)
+        totals = [0, 0]
+        for _ in range(10):
+            pool.refresh()
+            for task in pool.tasks[2:]:
+                totals[0] += sum(row.count(C.DIGGABLE) for row in task.rows)
+                totals[1] += sum(row.count(C.KILLER) for row in task.rows)
+        return tuple(totals)
+
+    (rooms_doors, rooms_killers), (porous_doors, porous_killers) = map(
+        doors_and_killers, ["fruit_rooms", "porous_rooms"]
+    )
+    assert rooms_doors == 40 and porous_doors > 80 and porous_killers > rooms_killers
+    pool = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind="porous_rooms", seed=5)
+    pool.refresh()
+    state = pool.state_dict()
+    pool.refresh()
+    resumed = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind="porous_rooms", seed=5)
+    resumed.load_state_dict(state)
+    resumed.refresh()
+    assert resumed.tasks == pool.tasks
+
+
 def test_fresh_orchard_twins_are_open_fruit_maps_fruit_or_poison_and_resume_with_their_scale():
     pool = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind="orchard_twins", seed=3)
     scales = []

@@ -194,6 +194,33 @@ def test_experiment_fresh_fruit_rooms_is_zero_shot_with_five_fresh_fruit_rooms()
     assert rooms == zero_shot  # nothing else differs
 
 
+def test_experiment_fresh_porous_rooms_is_zero_shot_with_five_fresh_porous_rooms_and_a_9x9_window():
+    zero_shot = compose_config("run_dir=unused", "experiment=zero_shot")
+    fresh = compose_config("run_dir=unused", "experiment=research/fresh_porous_rooms")
+    changed = (fresh.curriculum.fresh_tasks, fresh.curriculum.fresh_kind, fresh.agent.net.egocentric_radius)
+    assert changed == (5, "porous_rooms", 4)
+    fresh.curriculum.fresh_tasks, fresh.curriculum.fresh_kind, fresh.agent.net.egocentric_radius = 0, "random", 0
+    assert fresh == zero_shot  # nothing else differs
+
+
+def test_drawn_porous_rooms_never_draw_a_probe_map():
+    import os
+    import sys
+
+    import torch
+
+    from obelisk.tasks.rooms import porous_rooms
+
+    from conftest import ROOT
+
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    from unseen_rooms import maps
+
+    probes = {t.rows for t in maps(50, 1)}
+    drawn = porous_rooms(15000, torch.Generator().manual_seed(0))  # as many as 3000 episodes draw
+    assert not probes & {t.rows for t in drawn}
+
+
 def test_experiment_fresh_orchard_twins_is_twins_with_five_fresh_orchards_and_a_9x9_window():
     twins = compose_config("run_dir=unused", "experiment=research/twins")
     fresh = compose_config("run_dir=unused", "experiment=research/fresh_orchard_twins")

@@ -243,3 +243,25 @@ def test_the_first_drawn_orchard_is_this_map_and_drawn_orchards_are_fruit_or_poi
     assert all(a == 1 and TREES[0] <= n <= TREES[1] and STONES[0] <= s <= STONES[1] for a, n, s in counts)
     assert 0.45 < sum(t.fruit_scale == -1.0 for t in drawn) / len(drawn) < 0.55
     assert {t.fruit_scale for t in drawn} == {-1.0, 1.0}
+
+
+def test_the_first_porous_room_is_this_map_and_porous_rooms_open_only_their_own_wall():
+    import torch
+
+    from obelisk.tasks.generate import CORNER_ROOMS
+    from obelisk.tasks.rooms import POROUS_KILLERS, porous_rooms
+
+    first = porous_rooms(1, torch.Generator().manual_seed(0))[0]
+    assert first.to_ascii() == (
+        "TTT#...X.\nTTTD.....\nTTTD.....\nDD#D.....\n.........\n.........\nX.X......\n.......@.\n.........\n"
+    )
+    rooms = CORNER_ROOMS.flatten(0, 1)  # every (wall, interior, door) the rooms are drawn from
+    n_doors = []
+    for room in porous_rooms(500, torch.Generator().manual_seed(2)):
+        flat = torch.tensor(room.rows).flatten()
+        trees, doors, stones = flat == C.TREE, flat == C.DIGGABLE, flat == C.STONE
+        drawn = rooms[(rooms[:, 1] == trees).all(1)]  # the room shapes with exactly these trees
+        assert any(((d | w) == (doors | stones)).all() and (doors >= d).all() for w, _, d in drawn)
+        assert POROUS_KILLERS[0] <= int((flat == C.KILLER).sum()) <= POROUS_KILLERS[1]
+        n_doors.append(int(doors.sum()))
+    assert min(n_doors) == 1 and max(n_doors) >= 5 and sum(n_doors) / len(n_doors) > 2
