@@ -5,10 +5,12 @@ fruit trees, its one door diggable; the agent and one or two killers stand on ra
 and nothing else is on the map. The trees are reached only by digging the door with a killer: the
 skill of the starting task ``dig_to_trees``, on layouts of no fixed training set (an agent trained
 with ``curriculum.fresh_kind=fruit_rooms`` draws rooms of this kind, from its own generator's
-stream, so for it they are new layouts of a trained kind). For each thinking condition the script
-prints each trial's mean reward (the harvest) with the real trial's standard error, then one JSON line.
+stream, so for it they are new layouts of a trained kind). ``--porous`` plays porous rooms instead
+(``obelisk.tasks.rooms.porous_rooms``: each wall cell a door at even odds, two to four killers), the
+kind ``curriculum.fresh_kind=porous_rooms`` trains on. For each thinking condition the script prints
+each trial's mean reward (the harvest) with the real trial's standard error, then one JSON line.
 
-    python scripts/unseen_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1]
+    python scripts/unseen_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] [--porous]
 """
 
 import argparse
@@ -29,9 +31,10 @@ from obelisk.tasks import Task, test_task  # noqa: E402
 from obelisk.tasks.rooms import fruit_rooms  # noqa: E402
 
 
-def maps(n: int, seed: int) -> list[Task]:
-    """``n`` distinct fruit rooms (``obelisk.tasks.rooms``), deterministic given ``seed``."""
-    return fruit_rooms(n, torch.Generator().manual_seed(seed))
+def maps(n: int, seed: int, porous: bool = False) -> list[Task]:
+    """``n`` distinct fruit rooms (``obelisk.tasks.rooms``; ``porous``: porous rooms), deterministic
+    given ``seed``."""
+    return fruit_rooms(n, torch.Generator().manual_seed(seed), porous=porous)
 
 
 def main() -> None:
@@ -40,20 +43,32 @@ def main() -> None:
     parser.add_argument("--envs", type=int, default=1000)
     parser.add_argument("--maps", type=int, default=50)
     parser.add_argument("--map-seed", type=int, default=1)
+    parser.add_argument("--porous", action="store_true", help="porous rooms, not one-door rooms")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     probe = GridWorldEnv([test_task()])
     agent, _ = load_agent(args.agent, probe.observation_spec, probe.action_spec)
-    tasks, rows = maps(args.maps, args.map_seed), {}
+    tasks, rows = maps(args.maps, args.map_seed, args.porous), {}
     print("| thinking | reward: trials 1 / 2 / 3 / real | real s.e. |\n|---|---|---|")
     for name, thinking in CONDITIONS.items():
         result = evaluate(agent, {}, thinking, args.envs, args.seed, task=tasks)
         rewards, se = result["trial_reward"], result["trial_reward_se"][-1]
         rows[name] = {"trial_reward": rewards, "real_se": se}
         print(f"| {name} | {' / '.join(f'{r:.3f}' for r in rewards)} | {se:.3f} |")
-    print(json.dumps({"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs, **rows}))
+    print(
+        json.dumps(
+            {
+                "agent": args.agent,
+                "maps": args.maps,
+                "map_seed": args.map_seed,
+                "porous": args.porous,
+                "envs": args.envs,
+                **rows,
+            }
+        )
+    )
 
 
 if __name__ == "__main__":
