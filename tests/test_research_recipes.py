@@ -216,7 +216,7 @@ def test_drawn_porous_rooms_never_draw_a_probe_map():
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
     from unseen_rooms import maps
 
-    probes = {t.rows for t in maps(50, 1)}
+    probes = {t.rows for porous in (False, True) for t in maps(50, 1, porous)}
     drawn = porous_rooms(15000, torch.Generator().manual_seed(0))  # as many as 3000 episodes draw
     assert not probes & {t.rows for t in drawn}
 
