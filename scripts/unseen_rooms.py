@@ -8,7 +8,8 @@ with ``curriculum.fresh_kind=fruit_rooms`` draws rooms of this kind, from its ow
 stream, so for it they are new layouts of a trained kind). ``--porous`` plays porous rooms instead
 (``obelisk.tasks.rooms.porous_rooms``: each wall cell a door at even odds, two to four killers), the
 kind ``curriculum.fresh_kind=porous_rooms`` trains on. For each thinking condition the script prints
-each trial's mean reward (the harvest) with the real trial's standard error, then one JSON line.
+each trial's mean reward (the harvest) with the real trial's standard error, and the chance level: one
+trial of uniformly random actions on the same envs (``random_policy_harvest``); then one JSON line.
 
     python scripts/unseen_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] [--porous]
 """
@@ -37,6 +38,18 @@ def maps(n: int, seed: int, porous: bool = False) -> list[Task]:
     return fruit_rooms(n, torch.Generator().manual_seed(seed), porous=porous)
 
 
+def random_policy_harvest(tasks: list[Task], envs: int, seed: int, steps: int = 30) -> tuple[float, float]:
+    """The mean reward and its standard error of one ``steps``-step trial of uniformly random actions,
+    on ``envs // len(tasks)`` copies of each task: how often digging in is found by chance."""
+    env = GridWorldEnv(tasks, replicas=max(1, envs // len(tasks)), seed=seed)
+    env.reset()
+    n, actions = env.batch_size[0], torch.Generator().manual_seed(seed)
+    total = torch.zeros(n)
+    for _ in range(steps):
+        total += env.advance(torch.randint(env.action_spec.n, (n,), generator=actions)).view(-1)
+    return float(total.mean()), float(total.std() / n**0.5)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--agent", default="checkpoints/cpu/agent.pt")
@@ -57,6 +70,9 @@ def main() -> None:
         rewards, se = result["trial_reward"], result["trial_reward_se"][-1]
         rows[name] = {"trial_reward": rewards, "real_se": se}
         print(f"| {name} | {' / '.join(f'{r:.3f}' for r in rewards)} | {se:.3f} |")
+    chance, chance_se = random_policy_harvest(tasks, args.envs, args.seed)
+    rows["random_policy"] = {"trial_reward": [chance], "real_se": chance_se}
+    print(f"| random actions (one trial) | {chance:.3f} | {chance_se:.3f} |")
     print(
         json.dumps(
             {

@@ -8,7 +8,7 @@ from obelisk.env import GridWorldEnv
 from obelisk.env import cells as C
 from obelisk.episode import evaluate
 from obelisk.schema import ThinkingConfig
-from obelisk.tasks import test_task
+from obelisk.tasks import Task, test_task
 from obelisk.tasks.families.suite import withheld_combinations
 from obelisk.tasks.generate import DEFAULT_WITHHELD
 
@@ -65,3 +65,14 @@ def test_porous_probe_rooms_are_the_same_rooms_with_more_doors():
     assert sum(count(t, C.DIGGABLE) for t in porous) > 2 * sum(count(t, C.DIGGABLE) for t in one_door)
     walk = {C.EMPTY, C.AGENT, C.KILLER}
     assert all(C.TREE not in _reachable(t.rows, walk) for t in porous)
+
+
+def test_random_actions_harvest_a_room_dug_from_its_doorstep_and_repeat_under_a_seed():
+    from unseen_rooms import random_policy_harvest
+
+    doorstep = Task.from_ascii("TTT#.....\nDDD#.....\nX@X......" + "\n........." * 6)
+    chance = random_policy_harvest([doorstep], 2000, seed=0)
+    assert chance == random_policy_harvest([doorstep], 2000, seed=0) and 0.01 < chance[0] < 1.0
+    no_killer = Task.from_ascii("TTT#.....\nDDD#.....\n.@......." + "\n........." * 6)
+    assert random_policy_harvest([no_killer], 2000, seed=0) == (0.0, 0.0)  # no killer, no way in
+    assert random_policy_harvest(maps(20, seed=1), 2000, seed=0)[0] < chance[0]
