@@ -25,7 +25,7 @@ from dataclasses import replace as with_fields
 
 import torch
 
-from obelisk.choices import BASELINES, FRESH_KINDS
+from obelisk.choices import BASELINES, FRESH_KINDS, ROOM_FRESH_KINDS
 from obelisk.tasks.families.suite import withheld_combinations
 from obelisk.env.gridworld import check_not_withheld
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
@@ -80,7 +80,8 @@ class TaskPool:
         fresh_rooms: the probability that a fresh random task has rooms (stone walls, a diggable door).
         fresh_kind: what the fresh slots draw: ``random`` (the generator's tasks), ``fruit_rooms``
             (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside),
-            ``porous_rooms`` (the same, each wall cell a door at even odds, more killers) or
+            ``porous_rooms`` (the same, each wall cell a door at even odds, more killers),
+            ``doorstep_rooms`` (porous rooms, the agent beside a door, its killers beside it) or
             ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
@@ -174,7 +175,7 @@ class TaskPool:
 
     def refresh(self) -> None:
         """Redraw the last ``fresh_tasks`` slots: random tasks (rooms with p ``fresh_rooms``), fruit
-        rooms, porous rooms or orchard twins (``fresh_kind``).
+        rooms of a kind (``ROOM_FRESH_KINDS``) or orchard twins (``fresh_kind``).
 
         The trainer calls it before every training episode after the warm-up, so that those
         slots never show the same map twice and no skill learnt there can be a habit of one map.
@@ -186,8 +187,8 @@ class TaskPool:
         """
         if not self.fresh_tasks:
             return
-        if self.fresh_kind in ("fruit_rooms", "porous_rooms"):
-            tasks = fruit_rooms(self.fresh_tasks, self.rng, porous=self.fresh_kind == "porous_rooms")
+        if self.fresh_kind in ROOM_FRESH_KINDS:
+            tasks = fruit_rooms(self.fresh_tasks, self.rng, kind=ROOM_FRESH_KINDS[self.fresh_kind])
         elif self.fresh_kind == "orchard_twins":
             tasks = orchard_twins(self.fresh_tasks, self.rng)
         else:

@@ -91,7 +91,7 @@ class CurriculumConfig:
     random_flip: bool = False  # mirror each training env's task left-right with p 0.5 (not in the paper)
     fresh_tasks: int = 0  # last pool slots redrawn from the generator every episode (not in the paper)
     fresh_rooms: float = 0.5  # the probability that a fresh random task has rooms
-    fresh_kind: str = "random"  # what the fresh slots draw: random tasks, fruit_rooms, porous_rooms or orchard_twins
+    fresh_kind: str = "random"  # what the fresh slots draw (choices.FRESH_KINDS)
 
 
 @dataclass

@@ -5,13 +5,14 @@ fruit trees, its one door diggable; the agent and one or two killers stand on ra
 and nothing else is on the map. The trees are reached only by digging the door with a killer: the
 skill of the starting task ``dig_to_trees``, on layouts of no fixed training set (an agent trained
 with ``curriculum.fresh_kind=fruit_rooms`` draws rooms of this kind, from its own generator's
-stream, so for it they are new layouts of a trained kind). ``--porous`` plays porous rooms instead
-(``obelisk.tasks.rooms.porous_rooms``: each wall cell a door at even odds, two to four killers), the
-kind ``curriculum.fresh_kind=porous_rooms`` trains on. For each thinking condition the script prints
+stream, so for it they are new layouts of a trained kind). ``--kind`` plays another kind of room
+(``obelisk.tasks.rooms.ROOM_KINDS``): ``porous`` (each wall cell a door at even odds, two to four
+killers) or ``doorstep`` (porous, the agent beside a door and its killers beside it), the kinds
+``curriculum.fresh_kind=porous_rooms`` and ``doorstep_rooms`` train on. For each thinking condition the script prints
 each trial's mean reward (the harvest) with the real trial's standard error, and the chance level: one
 trial of uniformly random actions on the same envs (``random_policy_harvest``); then one JSON line.
 
-    python scripts/unseen_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] [--porous]
+    python scripts/unseen_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] [--kind one_door]
 """
 
 import argparse
@@ -29,13 +30,12 @@ from obelisk.agent.checkpoint import load_agent  # noqa: E402
 from obelisk.env import GridWorldEnv  # noqa: E402
 from obelisk.episode import evaluate  # noqa: E402
 from obelisk.tasks import Task, test_task  # noqa: E402
-from obelisk.tasks.rooms import fruit_rooms  # noqa: E402
+from obelisk.tasks.rooms import ROOM_KINDS, fruit_rooms  # noqa: E402
 
 
-def maps(n: int, seed: int, porous: bool = False) -> list[Task]:
-    """``n`` distinct fruit rooms (``obelisk.tasks.rooms``; ``porous``: porous rooms), deterministic
-    given ``seed``."""
-    return fruit_rooms(n, torch.Generator().manual_seed(seed), porous=porous)
+def maps(n: int, seed: int, kind: str = "one_door") -> list[Task]:
+    """``n`` distinct fruit rooms of ``kind`` (``obelisk.tasks.rooms``), deterministic given ``seed``."""
+    return fruit_rooms(n, torch.Generator().manual_seed(seed), kind=kind)
 
 
 def random_policy_harvest(tasks: list[Task], envs: int, seed: int, steps: int = 30) -> tuple[float, float]:
@@ -56,14 +56,14 @@ def main() -> None:
     parser.add_argument("--envs", type=int, default=1000)
     parser.add_argument("--maps", type=int, default=50)
     parser.add_argument("--map-seed", type=int, default=1)
-    parser.add_argument("--porous", action="store_true", help="porous rooms, not one-door rooms")
+    parser.add_argument("--kind", choices=ROOM_KINDS, default="one_door", help="the kind of room")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     probe = GridWorldEnv([test_task()])
     agent, _ = load_agent(args.agent, probe.observation_spec, probe.action_spec)
-    tasks, rows = maps(args.maps, args.map_seed, args.porous), {}
+    tasks, rows = maps(args.maps, args.map_seed, args.kind), {}
     print("| thinking | reward: trials 1 / 2 / 3 / real | real s.e. |\n|---|---|---|")
     for name, thinking in CONDITIONS.items():
         result = evaluate(agent, {}, thinking, args.envs, args.seed, task=tasks)
@@ -79,7 +79,7 @@ def main() -> None:
                 "agent": args.agent,
                 "maps": args.maps,
                 "map_seed": args.map_seed,
-                "porous": args.porous,
+                "kind": args.kind,
                 "envs": args.envs,
                 **rows,
             }

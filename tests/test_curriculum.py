@@ -337,7 +337,7 @@ def test_fresh_fruit_rooms_are_rooms_of_trees_behind_a_door_with_killers_outside
         TaskPool(n_tasks=4, replicas=1, fresh_kind="rooms")
 
 
-def test_fresh_porous_rooms_have_more_doors_and_killers_than_fruit_rooms_and_resume_exactly():
+def test_fresh_porous_and_doorstep_rooms_have_more_doors_than_fruit_rooms_and_resume_exactly():
     def doors_and_killers(kind: str) -> tuple[int, int]:
         pool = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind=kind, seed=5)
         totals = [0, 0]
@@ -348,10 +348,10 @@ def test_fresh_porous_rooms_have_more_doors_and_killers_than_fruit_rooms_and_res
                 totals[1] += sum(row.count(C.KILLER) for row in task.rows)
         return tuple(totals)
 
-    (rooms_doors, rooms_killers), (porous_doors, porous_killers) = map(
-        doors_and_killers, ["fruit_rooms", "porous_rooms"]
+    (rooms_doors, rooms_killers), (porous_doors, porous_killers), (doorstep_doors, _) = map(
+        doors_and_killers, ["fruit_rooms", "porous_rooms", "doorstep_rooms"]
     )
-    assert rooms_doors == 40 and porous_doors > 80 and porous_killers > rooms_killers
+    assert rooms_doors == 40 and porous_doors > 80 and doorstep_doors > 80 and porous_killers > rooms_killers
     pool = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind="porous_rooms", seed=5)
     pool.refresh()
     state = pool.state_dict()

@@ -203,21 +203,30 @@ def test_experiment_fresh_porous_rooms_is_zero_shot_with_five_fresh_porous_rooms
     assert fresh == zero_shot  # nothing else differs
 
 
-def test_drawn_porous_rooms_never_draw_a_probe_map():
+def test_experiment_fresh_doorstep_rooms_is_fresh_porous_rooms_with_doorstep_rooms():
+    porous = compose_config("run_dir=unused", "experiment=research/fresh_porous_rooms")
+    doorstep = compose_config("run_dir=unused", "experiment=research/fresh_doorstep_rooms")
+    assert doorstep.curriculum.fresh_kind == "doorstep_rooms"
+    doorstep.curriculum.fresh_kind = "porous_rooms"
+    assert doorstep == porous  # nothing else differs
+
+
+@pytest.mark.parametrize("kind", ["porous", "doorstep"])
+def test_drawn_porous_and_doorstep_rooms_never_draw_a_probe_map(kind):
     import os
     import sys
 
     import torch
 
-    from obelisk.tasks.rooms import porous_rooms
+    from obelisk.tasks.rooms import ROOM_KINDS, fruit_rooms
 
     from conftest import ROOT
 
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
     from unseen_rooms import maps
 
-    probes = {t.rows for porous in (False, True) for t in maps(50, 1, porous)}
-    drawn = porous_rooms(15000, torch.Generator().manual_seed(0))  # as many as 3000 episodes draw
+    probes = {t.rows for kind in ROOM_KINDS for t in maps(50, 1, kind)}
+    drawn = fruit_rooms(15000, torch.Generator().manual_seed(0), kind=kind)  # as many as 3000 episodes draw
     assert not probes & {t.rows for t in drawn}
 
 

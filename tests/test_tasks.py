@@ -249,19 +249,35 @@ def test_the_first_porous_room_is_this_map_and_porous_rooms_open_only_their_own_
     import torch
 
     from obelisk.tasks.generate import CORNER_ROOMS
-    from obelisk.tasks.rooms import POROUS_KILLERS, porous_rooms
+    from obelisk.tasks.rooms import KILLERS, fruit_rooms
 
-    first = porous_rooms(1, torch.Generator().manual_seed(0))[0]
+    first = fruit_rooms(1, torch.Generator().manual_seed(0), kind="porous")[0]
     assert first.to_ascii() == (
         "TTT#...X.\nTTTD.....\nTTTD.....\nDD#D.....\n.........\n.........\nX.X......\n.......@.\n.........\n"
     )
     rooms = CORNER_ROOMS.flatten(0, 1)  # every (wall, interior, door) the rooms are drawn from
     n_doors = []
-    for room in porous_rooms(500, torch.Generator().manual_seed(2)):
+    for room in fruit_rooms(500, torch.Generator().manual_seed(2), kind="porous"):
         flat = torch.tensor(room.rows).flatten()
         trees, doors, stones = flat == C.TREE, flat == C.DIGGABLE, flat == C.STONE
         drawn = rooms[(rooms[:, 1] == trees).all(1)]  # the room shapes with exactly these trees
         assert any(((d | w) == (doors | stones)).all() and (doors >= d).all() for w, _, d in drawn)
-        assert POROUS_KILLERS[0] <= int((flat == C.KILLER).sum()) <= POROUS_KILLERS[1]
+        assert KILLERS["porous"][0] <= int((flat == C.KILLER).sum()) <= KILLERS["porous"][1]
         n_doors.append(int(doors.sum()))
     assert min(n_doors) == 1 and max(n_doors) >= 5 and sum(n_doors) / len(n_doors) > 2
+
+
+def test_a_doorstep_room_puts_the_agent_beside_a_door_and_every_killer_beside_the_agent():
+    import torch
+
+    from obelisk.tasks.rooms import KILLERS, fruit_rooms
+
+    for room in fruit_rooms(300, torch.Generator().manual_seed(3), kind="doorstep"):
+        cells = {(r, c): v for r, row in enumerate(room.rows) for c, v in enumerate(row)}
+        (agent,) = [p for p, v in cells.items() if v == C.AGENT]
+        beside = lambda p: [(p[0] + dr, p[1] + dc) for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1))]  # noqa: E731
+        killers = [p for p, v in cells.items() if v == C.KILLER]
+        assert any(cells.get(n) == C.DIGGABLE for n in beside(agent))
+        assert 1 <= len(killers) <= KILLERS["doorstep"][1] and all(k in beside(agent) for k in killers)
+    with pytest.raises(ValueError, match="room kind 'attic' is unknown"):
+        fruit_rooms(1, torch.Generator(), kind="attic")

@@ -59,7 +59,7 @@ def test_on_the_rooms_nothing_costs_so_every_trial_reward_is_at_least_zero():
 
 
 def test_porous_probe_rooms_are_the_same_rooms_with_more_doors():
-    one_door, porous = maps(30, seed=1), maps(30, seed=1, porous=True)
+    one_door, porous = maps(30, seed=1), maps(30, seed=1, kind="porous")
     count = lambda task, code: sum(row.count(code) for row in task.rows)  # noqa: E731
     assert all(count(t, C.TREE) > 0 and count(t, C.DIGGABLE) >= 1 for t in porous)
     assert sum(count(t, C.DIGGABLE) for t in porous) > 2 * sum(count(t, C.DIGGABLE) for t in one_door)
