@@ -5,6 +5,8 @@ import os
 
 import pytest
 
+from obelisk.tasks.rooms import ROOM_KINDS
+
 from obelisk.config import validate
 from obelisk.curriculum import TaskPool
 from obelisk.tasks.development import (
@@ -211,21 +213,23 @@ def test_experiment_fresh_doorstep_rooms_is_fresh_porous_rooms_with_doorstep_roo
     assert doorstep == porous  # nothing else differs
 
 
-@pytest.mark.parametrize("kind", ["porous", "doorstep"])
-def test_drawn_porous_and_doorstep_rooms_never_draw_a_probe_map(kind):
+# Doorstep rooms have few layouts: 39 of the probe's 50 doorstep rooms are among the first 15000 drawn in
+# training, so on a doorstep agent that probe measures trained rooms (docs/results.md); the others are unseen.
+@pytest.mark.parametrize("kind, unseen", [("porous", ROOM_KINDS), ("doorstep", ("one_door", "porous"))])
+def test_drawn_porous_and_doorstep_rooms_never_draw_an_unseen_probe_map(kind, unseen):
     import os
     import sys
 
     import torch
 
-    from obelisk.tasks.rooms import ROOM_KINDS, fruit_rooms
+    from obelisk.tasks.rooms import fruit_rooms
 
     from conftest import ROOT
 
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
     from unseen_rooms import maps
 
-    probes = {t.rows for kind in ROOM_KINDS for t in maps(50, 1, kind)}
+    probes = {t.rows for probe in unseen for t in maps(50, 1, probe)}
     drawn = fruit_rooms(15000, torch.Generator().manual_seed(0), kind=kind)  # as many as 3000 episodes draw
     assert not probes & {t.rows for t in drawn}
 
