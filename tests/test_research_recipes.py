@@ -5,10 +5,9 @@ import os
 
 import pytest
 
-from obelisk.tasks.rooms import ROOM_KINDS
-
 from obelisk.config import validate
 from obelisk.curriculum import TaskPool
+from obelisk.tasks.rooms import ROOM_KINDS
 from obelisk.tasks.development import (
     ANGEL_ROOM_STARTING,
     LAYOUT_STARTING,
