@@ -10,8 +10,9 @@
 # whether the imagined trials then dig the angels' door of maps the agent never trained on. Not
 # test-derived: no zombie, angel, cow or pickable is on a porous room, and nothing is built from a test,
 # benchmark or probe map (tests/test_research_recipes.py).
-# Checkpoint rule, fixed before any evaluation: the last episode's weights, at 1500, 3000 and 4500 (each
-# whatever the one before showed), each reported by the commands of docs/results.md's fresh-rooms section.
+# Checkpoint rule, fixed before the run: the last episode's weights, at 1500 and then (whatever 1500 shows)
+# at 3000, each reported by the commands of docs/results.md's fresh-rooms section. A continuation to 4500,
+# added at 590 episodes, was dropped before any evaluation of 3000 (docs/results.md says why).
 #   python run.py experiment=research/fresh_porous_rooms stage=train_agent
 defaults:
   - /experiment/zero_shot
