@@ -20,7 +20,12 @@ GRADIENTS = ("rollout", "recompute")  # how the loss gets the LSTM's graph (conf
 BASELINES = ("first_trial", "blank")  # a task's score: last trial minus this (obelisk.curriculum)
 # What the curriculum's fresh slots draw: the generator's random tasks, fruit rooms of a kind
 # (obelisk.tasks.rooms), or open fruit maps each fruit or poison at even odds (obelisk.tasks.orchards)
-ROOM_FRESH_KINDS = {"fruit_rooms": "one_door", "porous_rooms": "porous", "doorstep_rooms": "doorstep"}
+ROOM_FRESH_KINDS = {
+    "fruit_rooms": "one_door",
+    "porous_rooms": "porous",
+    "doorstep_rooms": "doorstep",
+    "door_rows": "door_rows",
+}
 FRESH_KINDS = ("random", *ROOM_FRESH_KINDS, "orchard_twins")
 ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or the most likely
 BINARISATIONS = ("threshold", "sample", "counts", "moves")  # D's output to bits (worldmodel.binarise)

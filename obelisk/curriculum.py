@@ -81,7 +81,8 @@ class TaskPool:
         fresh_kind: what the fresh slots draw: ``random`` (the generator's tasks), ``fruit_rooms``
             (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside),
             ``porous_rooms`` (the same, each wall cell a door at even odds, more killers),
-            ``doorstep_rooms`` (porous rooms, the agent beside a door, its killers beside it) or
+            ``doorstep_rooms`` (porous rooms, the agent beside a door, its killers beside it),
+            ``door_rows`` (``dig_to_trees`` drawn anew: rows of doors and trees, killers ringing the agent) or
             ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """

@@ -7,8 +7,9 @@ skill of the starting task ``dig_to_trees``, on layouts of no fixed training set
 with ``curriculum.fresh_kind=fruit_rooms`` draws rooms of this kind, from its own generator's
 stream, so for it they are new layouts of a trained kind). ``--kind`` plays another kind of room
 (``obelisk.tasks.rooms.ROOM_KINDS``): ``porous`` (each wall cell a door at even odds, two to four
-killers) or ``doorstep`` (porous, the agent beside a door and its killers beside it), the kinds
-``curriculum.fresh_kind=porous_rooms`` and ``doorstep_rooms`` train on. For each thinking condition the script prints
+killers), ``doorstep`` (porous, the agent beside a door and its killers beside it) or ``door_rows``
+(``dig_to_trees`` drawn anew), the kinds ``curriculum.fresh_kind=porous_rooms``, ``doorstep_rooms`` and
+``door_rows`` train on. For each thinking condition the script prints
 each trial's mean reward (the harvest) with the real trial's standard error, and the chance level: one
 trial of uniformly random actions on the same envs (``random_policy_harvest``); then one JSON line.
 

@@ -362,6 +362,17 @@ def test_fresh_porous_and_doorstep_rooms_have_more_doors_than_fruit_rooms_and_re
     assert resumed.tasks == pool.tasks
 
 
+def test_fresh_door_rows_are_door_row_maps_drawn_anew_every_episode():
+    pool = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind="door_rows", seed=5)
+    drawn = []
+    for _ in range(3):
+        pool.refresh()
+        drawn += pool.tasks[2:]
+    assert len({t.rows for t in drawn}) == 12
+    assert all(sum(row.count(C.DIGGABLE) for row in t.rows) in (C.SIZE, 2 * C.SIZE) for t in drawn)
+    assert all(t.elements() == {"agent", "diggable", "fruit_tree", "killer"} for t in drawn)
+
+
 def test_fresh_orchard_twins_are_open_fruit_maps_fruit_or_poison_and_resume_with_their_scale():
     pool = TaskPool(n_tasks=6, replicas=1, fresh_tasks=4, fresh_kind="orchard_twins", seed=3)
     scales = []

@@ -212,10 +212,22 @@ def test_experiment_fresh_doorstep_rooms_is_fresh_porous_rooms_with_doorstep_roo
     assert doorstep == porous  # nothing else differs
 
 
+def test_experiment_fresh_door_rows_is_fresh_doorstep_rooms_with_door_row_maps():
+    doorstep = compose_config("run_dir=unused", "experiment=research/fresh_doorstep_rooms")
+    rows = compose_config("run_dir=unused", "experiment=research/fresh_door_rows")
+    assert rows.curriculum.fresh_kind == "door_rows"
+    rows.curriculum.fresh_kind = "doorstep_rooms"
+    assert rows == doorstep  # nothing else differs
+
+
 # Doorstep rooms have few layouts: 39 of the probe's 50 doorstep rooms are among the first 15000 drawn in
 # training, so on a doorstep agent that probe measures trained rooms (docs/results.md); the others are unseen.
-@pytest.mark.parametrize("kind, unseen", [("porous", ROOM_KINDS), ("doorstep", ("one_door", "porous"))])
-def test_drawn_porous_and_doorstep_rooms_never_draw_an_unseen_probe_map(kind, unseen):
+# 3 of the probe's 50 door-row maps are drawn in training (a door-row map has no stone, so no room is).
+@pytest.mark.parametrize(
+    "kind, unseen, drawn_probes",
+    [("porous", ROOM_KINDS, 0), ("doorstep", ("one_door", "porous", "door_rows"), 0), ("door_rows", ROOM_KINDS, 3)],
+)
+def test_drawn_rooms_and_door_rows_draw_no_unseen_probe_map(kind, unseen, drawn_probes):
     import os
     import sys
 
@@ -230,7 +242,7 @@ def test_drawn_porous_and_doorstep_rooms_never_draw_an_unseen_probe_map(kind, un
 
     probes = {t.rows for probe in unseen for t in maps(50, 1, probe)}
     drawn = fruit_rooms(15000, torch.Generator().manual_seed(0), kind=kind)  # as many as 3000 episodes draw
-    assert not probes & {t.rows for t in drawn}
+    assert len(probes & {t.rows for t in drawn}) == drawn_probes
 
 
 def test_experiment_fresh_orchard_twins_is_twins_with_five_fresh_orchards_and_a_9x9_window():

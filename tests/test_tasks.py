@@ -281,3 +281,29 @@ def test_a_doorstep_room_puts_the_agent_beside_a_door_and_every_killer_beside_th
         assert 1 <= len(killers) <= KILLERS["doorstep"][1] and all(k in beside(agent) for k in killers)
     with pytest.raises(ValueError, match="room kind 'attic' is unknown"):
         fruit_rooms(1, torch.Generator(), kind="attic")
+
+
+def test_door_rows_draw_dig_to_trees_anew_with_the_agent_ringed_by_killers_away_from_the_doors():
+    import torch
+
+    from obelisk.tasks.rooms import KILLERS, door_rows, fruit_rooms
+
+    first = door_rows(torch.Generator().manual_seed(0), "rows0")
+    assert first.to_ascii() == (
+        "TTTTTTTTT\nDDDDDDDDD\n....X....\n......@X.\n......X..\n.....X..X\nDDDDDDDDD\nTTTTTTTTT\nTTTTTTTTT\n"
+    )
+    sides = set()
+    for task in fruit_rooms(300, torch.Generator().manual_seed(4), kind="door_rows"):
+        grid = torch.tensor(task.rows)
+        if (grid[:, 0] == C.TREE).all():  # drawn in columns: read it in rows
+            grid = grid.t()
+        door_rows_at = [r for r in range(C.SIZE) if (grid[r] == C.DIGGABLE).all()]
+        for r in door_rows_at:  # fruit trees fill every row between a door row and its edge
+            assert (grid[:r] == C.TREE).all() if r < C.SIZE // 2 else (grid[r + 1 :] == C.TREE).all()
+        (row, col), killers = (grid == C.AGENT).nonzero()[0].tolist(), (grid == C.KILLER).nonzero()
+        assert min(abs(row - r) for r in door_rows_at) >= 2 and len(door_rows_at) in (1, 2)
+        assert KILLERS["door_rows"][0] <= len(killers) <= KILLERS["door_rows"][1]
+        assert ((killers - torch.tensor([row, col])).abs().amax(1) <= 2).all()
+        assert task.elements() == {"agent", "diggable", "fruit_tree", "killer"}
+        sides.add((len(door_rows_at), torch.equal(grid, torch.tensor(task.rows))))
+    assert sides == {(1, True), (1, False), (2, True), (2, False)}  # one or two door rows, in rows or columns

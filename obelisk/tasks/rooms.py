@@ -10,8 +10,10 @@ no zombie, angel, cow or pickable, so no benchmark family's combination and no b
 Two other kinds (``ROOM_KINDS``) make digging in easier to find. ``porous`` rooms have each further
 wall cell diggable at even odds and two to four killers outside (``curriculum.fresh_kind=porous_rooms``);
 ``doorstep`` rooms are porous rooms with the agent beside a door and its killers beside the agent
-(``curriculum.fresh_kind=doorstep_rooms``). ``scripts/unseen_rooms.py`` measures how often random
-actions dig in on each.
+(``curriculum.fresh_kind=doorstep_rooms``). ``door_rows`` maps are not rooms but ``dig_to_trees`` drawn
+anew: a whole row or column of doors with fruit trees behind it, on one side of the map or two
+opposite ones, and the agent ringed by four to eight killers (``curriculum.fresh_kind=door_rows``).
+``scripts/unseen_rooms.py`` measures how often random actions dig in on each.
 
 >>> tasks = fruit_rooms(3, torch.Generator().manual_seed(1))
 >>> [t.name for t in tasks], {frozenset(t.elements()) for t in tasks} == {frozenset(ELEMENTS)}
@@ -25,8 +27,8 @@ from obelisk.tasks.generate import CORNER_ROOMS
 from obelisk.tasks.task import Task
 
 ELEMENTS = ("agent", "stone", "diggable", "fruit_tree", "killer")
-ROOM_KINDS = ("one_door", "porous", "doorstep")
-KILLERS = {"one_door": (1, 2), "porous": (2, 4), "doorstep": (1, 3)}  # the fewest and most killers
+ROOM_KINDS = ("one_door", "porous", "doorstep", "door_rows")
+KILLERS = {"one_door": (1, 2), "porous": (2, 4), "doorstep": (1, 3), "door_rows": (4, 8)}  # fewest and most
 
 
 def _beside(mask: torch.Tensor) -> torch.Tensor:
@@ -73,9 +75,44 @@ def fruit_room(generator: torch.Generator, name: str, kind: str = "one_door") ->
     return Task(rows, name=name)
 
 
+def _draw(generator: torch.Generator, high: int) -> int:
+    """An integer in ``[0, high)``."""
+    return int(torch.randint(high, (1,), generator=generator))
+
+
+def door_rows(generator: torch.Generator, name: str) -> Task:
+    """One ``dig_to_trees`` drawn anew: 1-2 rows of fruit trees behind a row of doors, at the top
+    and, at even odds, the bottom too; the agent on an open row at least two from each door row,
+    4-8 killers on the open cells within two of it; then the whole map transposed at even odds.
+
+    >>> task = door_rows(torch.Generator().manual_seed(0), "rows0")
+    >>> count = lambda code: sum(row.count(code) for row in task.rows)
+    >>> count(C.DIGGABLE) in (C.SIZE, 2 * C.SIZE), 4 <= count(C.KILLER) <= 8, count(C.AGENT)
+    (True, True, 1)
+    """
+    grid = torch.zeros(C.SIZE, C.SIZE, dtype=torch.uint8)
+    top, bottom = 1 + _draw(generator, 2), _draw(generator, 2) * (1 + _draw(generator, 2))
+    grid[:top], grid[top] = C.TREE, C.DIGGABLE
+    if bottom:
+        grid[C.SIZE - bottom :], grid[C.SIZE - 1 - bottom] = C.TREE, C.DIGGABLE
+    rows = torch.arange(C.SIZE).view(-1, 1).expand(C.SIZE, C.SIZE)
+    last_row = C.SIZE - 1 - (bottom + 2 if bottom else 0)
+    open_rows = (rows >= top + 2) & (rows <= last_row)
+    agent = _pick(open_rows.flatten(), 1, generator)
+    grid.view(-1)[agent] = C.AGENT
+    row, col = divmod(int(agent), C.SIZE)
+    cols = rows.t()
+    near = ((rows - row).abs() <= 2) & ((cols - col).abs() <= 2) & (grid == C.EMPTY)
+    low, high = KILLERS["door_rows"]
+    grid.view(-1)[_pick(near.flatten(), low + _draw(generator, high - low + 1), generator)] = C.KILLER
+    if _draw(generator, 2):
+        grid = grid.t()
+    return Task(tuple(tuple(int(v) for v in r) for r in grid), name=name)
+
+
 def fruit_rooms(n: int, generator: torch.Generator, prefix: str = "room", kind: str = "one_door") -> list[Task]:
-    """``n`` distinct fruit rooms of ``kind`` (``ROOM_KINDS``) named ``f"{prefix}{i}"``; deterministic
-    given ``generator``.
+    """``n`` distinct fruit rooms (or door-row maps) of ``kind`` (``ROOM_KINDS``) named ``f"{prefix}{i}"``;
+    deterministic given ``generator``.
 
     >>> rooms = fruit_rooms(200, torch.Generator().manual_seed(0), kind="porous")
     >>> count = lambda task, code: sum(row.count(code) for row in task.rows)
@@ -88,7 +125,8 @@ def fruit_rooms(n: int, generator: torch.Generator, prefix: str = "room", kind: 
         raise ValueError(f"room kind {kind!r} is unknown; choose from {', '.join(ROOM_KINDS)}")
     tasks, seen = [], set()
     while len(tasks) < n:
-        task = fruit_room(generator, f"{prefix}{len(tasks)}", kind)
+        name = f"{prefix}{len(tasks)}"
+        task = door_rows(generator, name) if kind == "door_rows" else fruit_room(generator, name, kind)
         if task.rows not in seen:
             seen.add(task.rows)
             tasks.append(task)
