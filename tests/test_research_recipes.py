@@ -220,6 +220,14 @@ def test_experiment_fresh_door_rows_is_fresh_doorstep_rooms_with_door_row_maps()
     assert rows == doorstep  # nothing else differs
 
 
+def test_experiment_fresh_door_rows_whole_map_is_fresh_door_rows_without_the_window():
+    window = compose_config("run_dir=unused", "experiment=research/fresh_door_rows")
+    whole = compose_config("run_dir=unused", "experiment=research/fresh_door_rows_whole_map")
+    assert (window.agent.net.egocentric_radius, whole.agent.net.egocentric_radius) == (4, 0)
+    whole.agent.net.egocentric_radius = 4
+    assert whole == window  # nothing else differs
+
+
 # Doorstep rooms have few layouts: 39 of the probe's 50 doorstep rooms are among the first 15000 drawn in
 # training, so on a doorstep agent that probe measures trained rooms (docs/results.md); the others are unseen.
 # 3 of the probe's 50 door-row maps are drawn in training (a door-row map has no stone, so no room is).
