@@ -9,10 +9,11 @@ STAGES = ("train_agent", "train_worldmodel", "evaluate", "watch", "all", "benchm
 
 # Where the agent thinks (``thinking.mode``); ``none`` is one real trial and no thinking.
 IMAGINATIONS = ("simulator", "worldmodel", "encoded", "none")
-# What ``eval.modes`` may compare: the imaginations, and two controls built on the simulator:
-# ``blank`` shows all-zero observations while thinking, ``decoy`` imagines another task of a
-# pool (``eval.pool_file``; obelisk.research.probes).
-EVAL_MODES = IMAGINATIONS + ("blank", "decoy")
+# What ``eval.modes`` may compare: the imaginations, and three controls built on the simulator:
+# ``blank`` shows all-zero observations while thinking (its rewards still tell what the unseeing
+# actions are paid), ``blind`` shows all-zero observations and rewards, ``decoy`` imagines another task of
+# a pool (``eval.pool_file``; obelisk.research.probes).
+EVAL_MODES = IMAGINATIONS + ("blank", "blind", "decoy")
 TRAIN_THINKING_MODES = ("simulator", "none")  # training never thinks in a learned model
 
 ADVANTAGES = ("gae", "mc")

@@ -96,6 +96,7 @@ def label(thinking: ThinkingConfig) -> str:
     return (
         thinking.mode
         + ("+blank" if thinking.blank else "")
+        + ("+hidden_rewards" if thinking.hide_imagined_rewards else "")
         + ("+decoy" if probes.decoy else "")
         + ("" if thinking.reveal_real_trial else "+unrevealed")
         + (f"+plan:{probes.plan}" if probes.plan else "")

@@ -135,14 +135,21 @@ def _title(cfg) -> str:
 def mode_thinking(thinking: ThinkingConfig, mode: str) -> ThinkingConfig:
     """The thinking config of one ``eval.modes`` entry: ``thinking.mode`` itself as configured;
     any other imagination plain (no reward overrides, blanking or probes); ``blank`` and
-    ``decoy`` are simulator thinking that shows nothing, or another task of the pool."""
+    ``decoy`` are simulator thinking that shows nothing, or another task of the pool; ``blind`` is
+    ``blank`` with the imagined rewards shown as 0 too."""
     if mode == thinking.mode:
         return thinking
     plain = dataclasses.replace(
-        thinking, rewards={k: None for k in thinking.rewards}, blank=False, probes=ProbesConfig()
+        thinking,
+        rewards={k: None for k in thinking.rewards},
+        blank=False,
+        hide_imagined_rewards=False,
+        probes=ProbesConfig(),
     )
     if mode == "blank":
         return dataclasses.replace(plain, mode="simulator", blank=True)
+    if mode == "blind":
+        return dataclasses.replace(plain, mode="simulator", blank=True, hide_imagined_rewards=True)
     if mode == "decoy":
         return dataclasses.replace(plain, mode="simulator", probes=ProbesConfig(decoy=True))
     return dataclasses.replace(plain, mode=mode)

@@ -78,6 +78,7 @@ class StepInputs:
     def __init__(self, think: ThinkingEnv, n_steps: int):
         device, total, ts = think.device, think.total_steps, think.trial_steps
         self.blank, self.n_thinking = think.blank_imagination, think.n_thinking
+        self.hide_rewards = think.hide_imagined_rewards
         real_start = self.n_thinking * ts
         rows = torch.zeros(C.N_ACTIONS + 1, C.OBS_SIZE - FIELDS.start, device=device)
         rows[torch.arange(C.N_ACTIONS), FIELD(C.PREV_ACTION.start) + torch.arange(C.N_ACTIONS)] = 1.0
@@ -99,7 +100,9 @@ class StepInputs:
         batch = world.grid.shape[0]
         obs = torch.empty(batch, C.OBS_SIZE, device=world.grid.device)
         fields = self.action_rows.index_select(0, action).add_(self.step_rows[t])
-        fields[:, FIELD(C.PREV_REWARD)] = reward
+        # ``reward`` was paid by step ``t - 1``: hidden if that step was imagined.
+        hidden = self.hide_rewards and t > 0 and self.thinks(t - 1, self.trial_steps)
+        fields[:, FIELD(C.PREV_REWARD)] = 0.0 if hidden else reward
         if self.blank and self.thinks(t, self.trial_steps):
             obs[:, : FIELDS.start] = 0.0
             obs[:, FIELDS.start :] = fields

@@ -129,6 +129,9 @@ class ThinkingConfig:
     # Rewards inside the imagination only (the paper's Table 2); None: as in the env.
     rewards: Dict[str, Optional[float]] = field(default_factory=lambda: {f.name: None for f in fields(RewardsConfig)})
     blank: bool = False  # imagined trials show all-zero observations (a control)
+    # Rewards paid inside the imagination are shown to the agent as 0 (with blank: the blind control,
+    # whose imagined trials tell nothing; blank alone still tells what the unseeing actions are paid).
+    hide_imagined_rewards: bool = False
     # The agent input tells imagined from real trials (the last-trial flag, the time of episode),
     # as in the paper; false: each imagined trial is shown as the real trial's same step.
     reveal_real_trial: bool = True

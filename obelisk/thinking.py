@@ -54,6 +54,8 @@ class ThinkingEnv(EnvBase):
         shadow: a simulator copy replaying the imagined actions for ground truth; built
             automatically when the imagination is not a simulator with the real rewards.
         blank_imagination: show all-zero observations while thinking (a control).
+        hide_imagined_rewards: show every reward paid inside the imagination as 0 (with
+            ``blank_imagination``: the blind control).
         reveal_real_trial: the agent input tells the imagined trials from the real one (the
             last-trial flag and the time of episode); False shows every imagined trial as the real
             trial's same step, so only memory tells them apart.
@@ -73,6 +75,7 @@ class ThinkingEnv(EnvBase):
         trial_steps: int = 30,
         shadow: GridWorldEnv | None | bool = True,
         blank_imagination: bool = False,
+        hide_imagined_rewards: bool = False,
         reveal_real_trial: bool = True,
     ):
         super().__init__(device=real.device, batch_size=real.batch_size)
@@ -81,6 +84,7 @@ class ThinkingEnv(EnvBase):
         self.n_trials = self.n_thinking + 1
         self.trial_steps, self.total_steps = trial_steps, self.n_trials * trial_steps
         self.blank_imagination, self.reveal_real_trial = blank_imagination, reveal_real_trial
+        self.hide_imagined_rewards = hide_imagined_rewards
         if self.n_thinking and imagination.batch_size != real.batch_size:
             raise ValueError(
                 f"imagination batch {tuple(imagination.batch_size)} != real batch {tuple(real.batch_size)}"
@@ -227,7 +231,8 @@ class ThinkingEnv(EnvBase):
         obs = source["observation"].clone()
         if self.thinking():
             obs = self.shown_while_thinking(obs)
-        obs[:, C.PREV_REWARD] = perceived.view(-1)
+        hidden = self.hide_imagined_rewards and was_real is False
+        obs[:, C.PREV_REWARD] = 0.0 if hidden else perceived.view(-1)
         obs[:, C.PREV_ACTION] = 0.0 if action is None else action.float()
         obs[:, C.TIME_FRACTION] = self.shown_step() / self.total_steps
         obs[:, C.LAST_TRIAL] = float(self.shown_step() >= self.n_thinking * self.trial_steps)
@@ -267,5 +272,6 @@ def make_thinking_env(real: GridWorldEnv, thinking: ThinkingConfig, seed: int, w
         thinking.n_thinking_trials,
         thinking.trial_steps,
         blank_imagination=thinking.blank,
+        hide_imagined_rewards=thinking.hide_imagined_rewards,
         reveal_real_trial=thinking.reveal_real_trial,
     )

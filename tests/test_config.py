@@ -50,7 +50,7 @@ SHIPPED = [
     ["preset=smoke"],
     ["curriculum=smoke"],
     ["worldmodel=small"],
-    *([f"thinking={t}"] for t in ("blank", "encoded", "none", "simulator")),
+    *([f"thinking={t}"] for t in ("blank", "blind", "encoded", "none", "simulator")),
     *([f"logger={b}"] for b in ("csv", "none", "tensorboard")),
     ["experiment=research/layout"],
 ]
@@ -68,7 +68,8 @@ BAD = [  # (overrides, what the one-line message must say)
     ),
     (
         ["thinking=dream"],
-        "Could not find 'thinking/dream'; Available options in 'thinking': blank, encoded, none, simulator, worldmodel",
+        "Could not find 'thinking/dream'; Available options in 'thinking': "
+        "blank, blind, encoded, none, simulator, worldmodel",
     ),
     (["logger=kafka"], "Could not find 'logger/kafka'"),
     (["thinking.probes.plan=dance"], "thinking.probes.plan='dance' is unknown; choose one of None, angel_door"),

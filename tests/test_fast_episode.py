@@ -25,7 +25,8 @@ def thinking(mode: str) -> ThinkingEnv:
     return ThinkingEnv(
         real,
         simulator_like(real, seed=1, rewards=rewards),
-        blank_imagination=mode == "blank",
+        blank_imagination=mode in ("blank", "blind"),
+        hide_imagined_rewards=mode == "blind",
         reveal_real_trial=mode != "unrevealed",
     )
 
@@ -41,10 +42,10 @@ def episodes(mode: str, agent, grad: bool = False):
     return out
 
 
-@pytest.mark.parametrize("mode", ["simulator", "none", "blank", "shadow", "unrevealed"])
+@pytest.mark.parametrize("mode", ["simulator", "none", "blank", "blind", "shadow", "unrevealed"])
 def test_the_fast_episode_is_play_episodes_bit_for_bit(mode):
-    """Simulator thinking, none, the blank control, a shadow replaying other imagined rewards, and
-    imagined trials shown as the real one."""
+    """Simulator thinking, none, the blank and blind controls, a shadow replaying other imagined
+    rewards, and imagined trials shown as the real one."""
     env = thinking(mode)
     torch.manual_seed(0)
     agent = LSTMActorCritic(env.observation_spec, env.action_spec, hidden_size=32, sparse_input=False)

@@ -134,6 +134,21 @@ def test_blank_imagination_hides_the_world_while_thinking_only():
     assert (binary[:, :90] == 0).all() and (binary[:, 90:].sum(-1) > 0).all()
 
 
+def test_blind_thinking_hides_the_imagined_rewards_and_shows_the_real_ones():
+    def play(**blind):
+        torch.manual_seed(0)  # the random policy's actions
+        real = GridWorldEnv([test_task()], replicas=4, seed=0)
+        return _rollout(make_thinking_env(real, ThinkingConfig(mode="simulator", blank=True, **blind), seed=0))
+
+    blank, blind = play(), play(hide_imagined_rewards=True)
+    shown = lambda rollout: rollout["observation"][..., C.PREV_REWARD]  # noqa: E731  the input at each step
+    paid = blind["next", "perceived_reward"][..., 0]  # step t's reward, shown at step t + 1
+    assert paid[:, :90].abs().sum() > 0 and torch.equal(shown(blank)[:, 1:], paid[:, :-1])
+    assert (shown(blind)[:, :91] == 0).all()  # through the real trial's first step, which the last imagined one paid
+    assert torch.equal(shown(blind)[:, 91:], paid[:, 90:-1]) and paid[:, 90:].abs().sum() > 0
+    assert torch.equal(blind["action"], blank["action"])  # the same actions: only the reward input differs
+
+
 def test_hidden_cells_are_shown_empty_while_thinking_only_and_nothing_else_changes():
     def play(hide=()):
         torch.manual_seed(0)  # the random policy's actions

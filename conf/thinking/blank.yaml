@@ -1,3 +1,4 @@
-# Control: thinking trials happen but show all-zero observations, so nothing can be learnt from them.
+# Control: thinking trials happen but show all-zero observations. Their rewards are still shown, so they
+# tell what the unseeing actions are paid; thinking=blind hides those too.
 mode: simulator
 blank: true

@@ -76,6 +76,7 @@ def probed_thinking_env(
         thinking.n_thinking_trials,
         thinking.trial_steps,
         blank_imagination=thinking.blank,
+        hide_imagined_rewards=thinking.hide_imagined_rewards,
         decoy_shift=decoy_shift if probes.decoy else 0,
         hidden_codes=[C.CODE_OF[name] for name in probes.hide],
         reveal_real_trial=thinking.reveal_real_trial,
