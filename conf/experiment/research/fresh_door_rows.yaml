@@ -11,7 +11,8 @@
 # Checkpoint rule, fixed before the run: the last episode's weights. Train 1500 episodes; continue to 3000
 # only if the probe's door-row maps are harvested at least 0.5 a real trial with no thinking at 1500; report
 # every checkpoint trained, by the commands of docs/results.md's fresh-rooms section and
-# scripts/unseen_rooms.py on each kind of map.
+# scripts/unseen_rooms.py on each kind of map. At 1500 it was 0.219, so the rule stopped the run; it was then
+# continued to 3000 as an exploratory run, announced before it ran (docs/results.md).
 #   python run.py experiment=research/fresh_door_rows stage=train_agent
 defaults:
   - /experiment/research/fresh_doorstep_rooms
