@@ -5,8 +5,10 @@ the same observations, the fruit costs 1, in the imagination and the real trial 
 tells the two apart, and an imagined trial tastes for free, so an agent that uses what it imagined
 eats less in the real trial of the poison map after simulator thinking than after blank or no
 thinking. For each map and twin it prints the real-trial reward after simulator thinking, blank
-thinking and no thinking, and the thinking value (simulator minus the better control, with its
-standard error), then one JSON line.
+thinking, blind thinking and no thinking, the thinking value (simulator minus the better of blank and
+none, with its standard error) and the strict value (simulator minus the best of blank, blind and
+none), then one JSON line. Blank thinking still shows what its unseeing actions are paid, a poison
+tasted by chance included; blind thinking shows nothing of the task.
 
     python scripts/lookalike_transfer.py [--agent checkpoints/cpu/agent.pt] [--envs 1000] [--seed 0]
 
@@ -37,6 +39,8 @@ CONDITIONS = {
     "blank": ThinkingConfig(mode="simulator", blank=True),
     "none": ThinkingConfig(mode="none"),
 }
+# The blind control (``thinking=blind``): imagined observations and rewards all zero.
+BLIND = ThinkingConfig(mode="simulator", blank=True, hide_imagined_rewards=True)
 NEW_MAPS = {
     # Six trees round the agent, two of them next to it.
     "orchard_ring": """
@@ -71,16 +75,30 @@ def maps() -> list[Task]:
 
 
 def real_trial(agent, task: Task | list[Task], n_envs: int, seed: int) -> dict:
-    """The real trial's reward (and s.e.) under each condition, every trial's, and the thinking value."""
+    """The real trial's reward (and s.e.) under each condition and blind thinking, every trial's, the
+    thinking value (against blank and none) and the strict value (against blank, blind and none)."""
     out = {}
-    for name, thinking in CONDITIONS.items():
+    for name, thinking in {**CONDITIONS, "blind": BLIND}.items():
         result = evaluate(agent, {}, thinking, n_envs, seed, task=task)
         trials = [round(r, 4) for r in result["trial_reward"]]  # the imagined trials', then the real one's
         out[name] = {"reward": trials[-1], "se": round(result["trial_reward_se"][-1], 4), "trials": trials}
-    best = max(("blank", "none"), key=lambda name: out[name]["reward"])
-    out["thinking_value"] = round(out["simulator"]["reward"] - out[best]["reward"], 4)
-    out["thinking_value_se"] = round(math.hypot(out["simulator"]["se"], out[best]["se"]), 4)
+    for key, controls in (("thinking_value", ("blank", "none")), ("strict_value", ("blank", "blind", "none"))):
+        best = max(controls, key=lambda name: out[name]["reward"])
+        out[key] = round(out["simulator"]["reward"] - out[best]["reward"], 4)
+        out[f"{key}_se"] = round(math.hypot(out["simulator"]["se"], out[best]["se"]), 4)
     return out
+
+
+def row(label: str, r: dict) -> str:
+    """One printed line: the real-trial reward under each condition and both values."""
+    rewards = "".join(f"{r[c]['reward']:>10.3f}" for c in ("simulator", "blank", "blind", "none"))
+    values = "".join(f"{r[k]:>8.3f}{r[k + '_se']:>7.3f}" for k in ("thinking_value", "strict_value"))
+    return f"{label}{rewards}{values}"
+
+
+HEADER = "".join(f"{c:>10}" for c in ("simulator", "blank", "blind", "none")) + (
+    f"{'value':>8}{'s.e.':>7}{'strict':>8}{'s.e.':>7}"
+)
 
 
 def main() -> None:
@@ -94,15 +112,12 @@ def main() -> None:
     probe = GridWorldEnv([test_task()])
     agent, _ = load_agent(args.agent, probe.observation_spec, probe.action_spec)
     rows = {}
-    print(f"{'map':<16}{'twin':<8}{'simulator':>10}{'blank':>8}{'none':>8}{'value':>8}{'s.e.':>7}")
+    print(f"{'map':<16}{'twin':<8}{HEADER}")
     for task in maps():
         for twin, scale in (("fruit", 1.0), ("poison", -1.0)):
             played = dataclasses.replace(task, fruit_scale=scale, name=f"{task.name}/{twin}")
             rows[played.name] = r = real_trial(agent, played, args.envs, args.seed)
-            print(
-                f"{task.name:<16}{twin:<8}{r['simulator']['reward']:>10.3f}{r['blank']['reward']:>8.3f}"
-                f"{r['none']['reward']:>8.3f}{r['thinking_value']:>8.3f}{r['thinking_value_se']:>7.3f}"
-            )
+            print(row(f"{task.name:<16}{twin:<8}", r))
     print(json.dumps({"agent": args.agent, "envs": args.envs, "seed": args.seed, "real_trial": rows}))
 
 

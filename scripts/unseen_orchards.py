@@ -4,9 +4,10 @@ Each map is an orchard of ``obelisk.tasks.orchards`` (2 to 8 fruit trees and 0 t
 cells), drawn from ``--map-seed``, not the training pool's stream. All are played twice: as fruit (a
 fruit pays 1) and as poison (it costs 1), the same observations either way, so only tasting tells
 them apart, and an imagined trial tastes for free. An agent that uses what it imagined eats less of
-the poison after simulator thinking than after blank or no thinking, and no less of the fruit. For
-each twin it prints the real-trial reward under each condition and the thinking value (simulator
-minus the better control, with its standard error), then each trial's reward after simulator thinking
+the poison after simulator thinking than after blank, blind or no thinking, and no less of the fruit.
+For each twin it prints the real-trial reward under each condition, the thinking value (simulator
+minus the better of blank and none, with its standard error) and the strict value (minus the best of
+blank, blind and none), then each trial's reward after simulator thinking
 (how often the imagined trials taste), then one JSON line. An agent trained with
 ``curriculum.fresh_kind=orchard_twins`` draws orchards of this kind, so for it these are new layouts of
 a trained kind; ``scripts/lookalike_transfer.py`` holds hand-drawn maps of no training set.
@@ -24,7 +25,7 @@ import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from lookalike_transfer import real_trial  # noqa: E402  simulator, blank and no thinking
+from lookalike_transfer import HEADER, real_trial, row  # noqa: E402  simulator, blank, blind and none
 
 from obelisk.agent.checkpoint import load_agent  # noqa: E402
 from obelisk.env import GridWorldEnv  # noqa: E402
@@ -53,13 +54,10 @@ def main() -> None:
     probe = GridWorldEnv([test_task()])
     agent, _ = load_agent(args.agent, probe.observation_spec, probe.action_spec)
     rows = {}
-    print(f"{'twin':<8}{'simulator':>10}{'blank':>8}{'none':>8}{'value':>8}{'s.e.':>7}")
+    print(f"{'twin':<8}{HEADER}")
     for twin in TWINS:
         rows[twin] = r = real_trial(agent, maps(args.maps, args.map_seed, twin), args.envs, args.seed)
-        print(
-            f"{twin:<8}{r['simulator']['reward']:>10.3f}{r['blank']['reward']:>8.3f}"
-            f"{r['none']['reward']:>8.3f}{r['thinking_value']:>8.3f}{r['thinking_value_se']:>7.3f}"
-        )
+        print(row(f"{twin:<8}", r))
     print("\nafter simulator thinking, reward: trials 1 / 2 / 3 / real")
     for twin, r in rows.items():
         print(f"{twin:<8}{' / '.join(f'{v:.3f}' for v in r['simulator']['trials'])}")

@@ -27,8 +27,10 @@ def test_the_poison_twin_only_costs_and_the_fruit_twin_only_pays():
     walled = maps()[2]
     fruit = real_trial(agent, walled, 16, 0)
     poison = real_trial(agent, dataclasses.replace(walled, fruit_scale=-1.0), 16, 0)
-    for condition in ("simulator", "blank", "none"):
+    for condition in ("simulator", "blank", "blind", "none"):
         assert fruit[condition]["reward"] >= 0 >= poison[condition]["reward"]
     assert fruit["none"]["reward"] > 0  # the agent eats on this map: the twins differ
     best = max(poison["blank"]["reward"], poison["none"]["reward"])
     assert poison["thinking_value"] == round(poison["simulator"]["reward"] - best, 4)
+    strictest = max(best, poison["blind"]["reward"])
+    assert poison["strict_value"] == round(poison["simulator"]["reward"] - strictest, 4)

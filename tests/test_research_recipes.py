@@ -262,6 +262,14 @@ def test_experiment_fresh_orchard_twins_is_twins_with_five_fresh_orchards_and_a_
     assert fresh == twins  # nothing else differs
 
 
+def test_experiment_drawn_orchard_twins_is_fresh_orchard_twins_with_every_slot_fresh():
+    five = compose_config("run_dir=unused", "experiment=research/fresh_orchard_twins")
+    every = compose_config("run_dir=unused", "experiment=research/drawn_orchard_twins")
+    assert (every.curriculum.fresh_tasks, every.curriculum.keep_starting) == (every.curriculum.n_tasks, 0)
+    every.curriculum.fresh_tasks, every.curriculum.keep_starting = 5, five.curriculum.keep_starting
+    assert every == five  # nothing else differs
+
+
 def test_drawn_orchards_never_draw_a_probe_map():
     import os
     import sys
@@ -274,7 +282,8 @@ def test_drawn_orchards_never_draw_a_probe_map():
 
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
     from lookalike_transfer import maps
+    from unseen_orchards import maps as unseen
 
-    probes = {t.rows for t in maps()}
-    drawn = orchard_twins(15000, torch.Generator().manual_seed(0))  # as many as 3000 episodes draw
+    probes = {t.rows for t in maps()} | {t.rows for t in unseen(50, 1, "fruit")}
+    drawn = orchard_twins(60000, torch.Generator().manual_seed(0))  # as many as 3000 episodes of 20 draw
     assert not probes & {t.rows for t in drawn}
