@@ -140,11 +140,13 @@ def test_the_benchmark_stage_writes_its_results_and_a_last_json_line(tmp_path):
     last = json.loads(result.stdout.strip().splitlines()[-1])["benchmark"]
     assert list(last) == ["pen", "angels"] and last["angels"]["withheld"] == ["zombie", "angel", "killer"]
     for entry in last.values():
-        for condition in ("simulator", "blank", "none"):
+        for condition in ("simulator", "blank", "blind", "none"):
             assert set(entry[condition]) == {"reward", "reward_se", "solved", "solved_se"}
             assert 0.0 <= entry[condition]["solved"] <= 1.0
         best = max(entry["blank"]["reward"], entry["none"]["reward"])
         assert entry["thinking_value"] == pytest.approx(entry["simulator"]["reward"] - best, abs=1e-3)
+        strictest = max(best, entry["blind"]["reward"])
+        assert entry["strict_value"] == pytest.approx(entry["simulator"]["reward"] - strictest, abs=1e-3)
     assert set(last["angels"]["causal"]) == {"key_event", "2.0", "0.0", "-4.0"}
     assert last["angels"]["causal"]["2.0"]["solved"] == last["angels"]["simulator"]["solved"]
     saved = json.loads((tmp_path / "results.json").read_text())

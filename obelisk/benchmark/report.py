@@ -5,11 +5,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-MAIN = ("simulator", "blank", "none")
+MAIN = ("simulator", "blank", "blind", "none")
 
 
 def _rows(result: dict) -> list[tuple[str, dict]]:
-    """``(label, summary)`` per condition: the three imaginations, then the causal test's values."""
+    """``(label, summary)`` per condition: simulator and the three controls, then the causal test's values."""
     rows = [(c, result[c]) for c in MAIN]
     key = result["causal"]["key_event"]
     rows += [(f"simulator, {key}={v}", r) for v, r in result["causal"].items() if v != "key_event"][1:]
@@ -47,7 +47,8 @@ def results_markdown(results: dict, meta: dict) -> str:
             "",
             (
                 f"Thinking value (simulator - best of blank and none): "
-                f"**{r['thinking_value']:+.3f} ± {r['thinking_value_se']:.3f}**"
+                f"**{r['thinking_value']:+.3f} ± {r['thinking_value_se']:.3f}**; strict value (- best of blank, "
+                f"blind and none): {r['strict_value']:+.3f} ± {r['strict_value_se']:.3f}"
             ),
             "",
         ]

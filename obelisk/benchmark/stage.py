@@ -3,17 +3,20 @@
 For each family in ``benchmark.families``, the ``eval.n_envs`` envs are spread over the maps
 of its split (``benchmark.split``: each map gets ``n_envs // n_maps`` envs, at least one) and
 play one episode under each condition: simulator thinking, blank thinking (the simulator
-with all-zero imagined observations), no thinking, and the causal test (simulator thinking
-with the family's key event rewarded 0 and negative inside the imagination only). Each
-condition reports the real trial's reward and the share of envs whose final world the
-family calls solved, both with standard errors over the envs. The thinking value is
-simulator minus the better of blank and none. Writes ``results.json``, ``results.md`` and
-``benchmark.png`` in the run directory.
+with all-zero imagined observations), blind thinking (all-zero imagined rewards too), no
+thinking, and the causal test (simulator thinking with the family's key event rewarded 0 and
+negative inside the imagination only). Each condition reports the real trial's reward and the
+share of envs whose final world the family calls solved, both with standard errors over the
+envs. The thinking value is simulator minus the better of blank and none; the strict value,
+simulator minus the best of blank, blind and none (blank thinking still shows what its unseeing
+actions are paid). Writes ``results.json``, ``results.md`` and ``benchmark.png`` in the run
+directory.
 """
 
 import dataclasses
 import json
 import os
+from typing import NamedTuple
 
 import torch
 from omegaconf import DictConfig, OmegaConf
@@ -27,18 +30,35 @@ from obelisk.env import GridWorldEnv
 from obelisk.episode import run_episode, thinking_env
 from obelisk.schema import ProbesConfig
 
-BLANK, NONE = "blank", "none"
+BLANK, BLIND, NONE = "blank", "blind", "none"
+CONTROLS = (BLANK, BLIND, NONE)
 
 
-def conditions(family: Family, true_value: float) -> list[tuple[str, str, bool, dict]]:
-    """``(label, imagination, blank, imagined rewards)`` of each episode a family gets.
+class Condition(NamedTuple):
+    """One episode a family gets: its imagination, what of it is hidden, its imagined rewards."""
+
+    label: str
+    mode: str  # simulator or none
+    blank: bool = False  # all-zero imagined observations
+    hide_rewards: bool = False  # all-zero imagined rewards
+    rewards: dict = {}  # reward events overridden inside the imagination
+
+
+def conditions(family: Family, true_value: float) -> list[Condition]:
+    """Each episode a family gets: simulator, the three controls, then the causal test.
 
     >>> from obelisk.tasks.families.suite import FAMILIES
-    >>> [c[0] for c in conditions(FAMILIES["angels"], 2.0)]
-    ['simulator', 'blank', 'none', 'causal=0.0', 'causal=-4.0']
+    >>> [c.label for c in conditions(FAMILIES["angels"], 2.0)]
+    ['simulator', 'blank', 'blind', 'none', 'causal=0.0', 'causal=-4.0']
     """
-    causal = [(f"causal={v}", "simulator", False, {family.key_event: v}) for v in family.causal[1:] if v != true_value]
-    return [("simulator", "simulator", False, {}), (BLANK, "simulator", True, {}), (NONE, "none", False, {}), *causal]
+    causal = [Condition(f"causal={v}", "simulator", rewards={family.key_event: v}) for v in family.causal[1:]]
+    return [
+        Condition("simulator", "simulator"),
+        Condition(BLANK, "simulator", blank=True),
+        Condition(BLIND, "simulator", blank=True, hide_rewards=True),
+        Condition(NONE, "none"),
+        *[c for c in causal if c.rewards[family.key_event] != true_value],
+    ]
 
 
 def summary(reward: torch.Tensor, solved: torch.Tensor) -> dict:
@@ -62,12 +82,11 @@ def play(
     agent: LSTMActorCritic,
     family: Family,
     maps: list[BenchmarkMap],
-    condition: tuple,
+    condition: Condition,
     cfg: DictConfig,
     device: str | torch.device,
 ) -> tuple[dict, torch.Tensor]:
     """One episode of every env of ``maps`` under ``condition``: its summary and ``[B]`` solved."""
-    _label, mode, blank, rewards = condition
     replicas = max(1, int(cfg.eval.n_envs) // len(maps))
     real = GridWorldEnv(
         [m.task for m in maps],
@@ -80,7 +99,12 @@ def play(
     )
     plain = OmegaConf.to_object(cfg.thinking)
     thinking = dataclasses.replace(
-        plain, mode=mode, blank=blank, probes=ProbesConfig(), rewards={**{k: None for k in plain.rewards}, **rewards}
+        plain,
+        mode=condition.mode,
+        blank=condition.blank,
+        hide_imagined_rewards=condition.hide_rewards,
+        probes=ProbesConfig(),
+        rewards={**{k: None for k in plain.rewards}, **condition.rewards},
     )
     env = thinking_env(real, thinking, int(cfg.seed))
     final = run_episode(agent, env, int(cfg.seed), cfg.eval.actions)
@@ -118,20 +142,31 @@ def run_family(
         "description": family.description,
     }
     for condition in conditions(family, true_value):
-        out[condition[0]], solved = play(agent, family, maps, condition, cfg, device)
-        if condition[0] == "simulator":
+        out[condition.label], solved = play(agent, family, maps, condition, cfg, device)
+        if condition.label == "simulator":
             replicas = solved.numel() // len(maps)
             out["by_symmetry"] = by_group(solved, [SYMMETRY_NAMES[m.symmetry] for m in maps], replicas)
             out["by_layout"] = by_group(solved, [m.layout for m in maps], replicas)
         if bar is not None:
             bar.update(1)
-    best = max((out[BLANK], out[NONE]), key=lambda r: r["reward"])
-    out["thinking_value"] = round(out["simulator"]["reward"] - best["reward"], 4)
-    out["thinking_value_se"] = round((out["simulator"]["reward_se"] ** 2 + best["reward_se"] ** 2) ** 0.5, 4)
+    out.update(value(out, "thinking_value", (BLANK, NONE)))
+    out.update(value(out, "strict_value", CONTROLS))
     causal = {str(true_value): out["simulator"]}
     causal.update({label.split("=")[1]: out.pop(label) for label in list(out) if label.startswith("causal=")})
     out["causal"] = {"key_event": family.key_event, **causal}
     return out
+
+
+def value(out: dict, key: str, controls: tuple[str, ...]) -> dict:
+    """Simulator minus the best of ``controls`` by real-trial reward, and its standard error.
+
+    >>> out = {"simulator": {"reward": 1.0, "reward_se": 0.3}, "none": {"reward": 0.5, "reward_se": 0.4}}
+    >>> value(out, "thinking_value", ("none",))
+    {'thinking_value': 0.5, 'thinking_value_se': 0.5}
+    """
+    best = max((out[c] for c in controls), key=lambda r: r["reward"])
+    se = (out["simulator"]["reward_se"] ** 2 + best["reward_se"] ** 2) ** 0.5
+    return {key: round(out["simulator"]["reward"] - best["reward"], 4), f"{key}_se": round(se, 4)}
 
 
 def compact(results: dict) -> dict:
@@ -142,9 +177,8 @@ def compact(results: dict) -> dict:
         "benchmark": {
             name: {
                 "withheld": r["withheld"],
-                **{c: {k: r[c][k] for k in keep} for c in ("simulator", BLANK, NONE)},
-                "thinking_value": r["thinking_value"],
-                "thinking_value_se": r["thinking_value_se"],
+                **{c: {k: r[c][k] for k in keep} for c in ("simulator", *CONTROLS)},
+                **{k: r[k] for k in ("thinking_value", "thinking_value_se", "strict_value", "strict_value_se")},
                 "causal": r["causal"],
             }
             for name, r in results.items()
