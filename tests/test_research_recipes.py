@@ -270,6 +270,21 @@ def test_experiment_drawn_orchard_twins_is_fresh_orchard_twins_with_every_slot_f
     assert every == five  # nothing else differs
 
 
+def test_experiment_drawn_orchard_twins_half_keeps_the_papers_ten_beside_ten_drawn_orchards():
+    from obelisk.curriculum import TaskPool
+    from obelisk.tasks.library import DEFAULT_STARTING
+
+    five = compose_config("run_dir=unused", "experiment=research/fresh_orchard_twins")
+    half = compose_config("run_dir=unused", "experiment=research/drawn_orchard_twins_half")
+    assert (half.curriculum.fresh_tasks, half.curriculum.keep_starting) == (10, 10)
+    pool = TaskPool(**{k: v for k, v in half.curriculum.items() if k != "_target_"}, seed=0)
+    pool.refresh()
+    assert [t.name for t in pool.tasks[:10]] == list(DEFAULT_STARTING)  # the paper's ten, kept
+    assert all(t.name.startswith("fresh") for t in pool.tasks[10:])
+    half.curriculum.fresh_tasks, half.curriculum.keep_starting = 5, five.curriculum.keep_starting
+    assert half == five  # nothing else differs
+
+
 def test_drawn_orchards_never_draw_a_probe_map():
     import os
     import sys
