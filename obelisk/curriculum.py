@@ -201,6 +201,15 @@ class TaskPool:
         self.refreshed += self.fresh_tasks
 
     # -- generation and selection ----------------------------------------------
+    @property
+    def evolving(self) -> range:
+        """The slots a generation event may replace: neither kept starting tasks nor fresh ones.
+
+        >>> TaskPool(n_tasks=4, replicas=1, keep_starting=1, fresh_tasks=2).evolving
+        range(1, 2)
+        """
+        return range(self.keep_starting, self.n_tasks - self.fresh_tasks)
+
     def generate(self, n: int | None = None) -> list[Task]:
         """``n`` (default ``n_tasks``) new random candidates, named ``gen<k>`` uniquely over the run."""
         n = self.n_tasks if n is None else n
@@ -274,7 +283,7 @@ class TaskPool:
             )
         check_not_withheld(candidates, self.guarded)
         fraction = self.replace_fraction if fraction is None else fraction
-        evolving = range(self.keep_starting, self.n_tasks - self.fresh_tasks)
+        evolving = self.evolving
         k = min(round(fraction * self.n_tasks), len(candidates), len(evolving))
         ranked = torch.argsort(current, stable=True).tolist()
         worst = [slot for slot in ranked if slot in evolving][:k]

@@ -26,6 +26,22 @@ def test_a_training_step_changes_every_parameter(smoke_cfg, tmp_path):
     assert {"train/trial1_reward", "train/trial4_reward", "train/loss_objective"} <= set(metrics)
 
 
+def test_a_pool_with_no_evolving_slot_skips_scoring_candidates_and_trains_the_same(smoke_cfg, tmp_path):
+    cfg = smoke_cfg("curriculum.keep_starting=0", "curriculum.fresh_tasks=10", "curriculum.fresh_kind=orchard_twins")
+    skipping, scoring = (AgentTrainer(cfg, str(tmp_path / f"{name}.pt")) for name in ("skip", "score"))
+
+    def score_anyway():  # the full event: the candidates drawn and played, though no slot can take them
+        scoring._score_tasks(scoring.pool.generate(), stream=1)
+        return {}
+
+    scoring.generation_event = score_anyway
+    for _ in range(3):  # pre-training, then a generation event
+        skipping.step(), scoring.step()
+    assert skipping.pool.generated == scoring.pool.generated >= cfg.curriculum.n_tasks
+    assert all(torch.equal(v, _weights(scoring)[k]) for k, v in _weights(skipping).items())
+    assert skipping.generation_event() == {"curriculum/replaced": 0}
+
+
 def test_non_finite_loss_stops_and_keeps_the_last_checkpoint(smoke_cfg, tmp_path):
     trainer = AgentTrainer(smoke_cfg(), str(tmp_path / "a.pt"))
     trainer.step()

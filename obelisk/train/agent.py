@@ -168,7 +168,9 @@ class AgentTrainer:
         return self.pool.score(returns, self.pool.replicas, reference)
 
     def generation_event(self) -> dict:
-        candidates = self.pool.generate()
+        candidates = self.pool.generate()  # drawn even when nothing evolves: the pool's stream stays the same
+        if not self.pool.evolving:  # every slot kept or fresh: scoring the candidates would change nothing
+            return {"curriculum/replaced": 0}
         scores = self._score_tasks(candidates, stream=1)
         current = self._score_tasks(self.pool.tasks, stream=3) if self.pool.baseline == "blank" else None
         slots = self.pool.replace(current, candidates, scores, episode=self.episode)
