@@ -11,6 +11,11 @@
 # 0 with its 95% interval above 0, the fruit twin's not below 0 by such an interval), and by the test task
 # and the benchmark with the blind control beside.
 #   python run.py experiment=research/drawn_orchard_twins_half stage=train_agent
+# Staged, from research/drawn_orchard_twins's weights at 3000 (its last, which use the taste on new
+# orchards): is the use kept, or lost, once the paper's tasks share the batch, and does it reach the test
+# task or the benchmark? The same rule, at 1500 episodes of this recipe (the last weights):
+#   python run.py experiment=research/drawn_orchard_twins_half stage=train_agent \
+#     train.init_agent=<drawn_orchard_twins run>/agent_training.pt
 defaults:
   - /experiment/research/fresh_orchard_twins
 curriculum:
