@@ -285,6 +285,15 @@ def test_experiment_drawn_orchard_twins_half_keeps_the_papers_ten_beside_ten_dra
     assert half == five  # nothing else differs
 
 
+def test_experiment_drawn_orchard_twins_half_scaled_differs_only_in_the_gradients_scale():
+    half = compose_config("run_dir=unused", "experiment=research/drawn_orchard_twins_half")
+    scaled = compose_config("run_dir=unused", "experiment=research/drawn_orchard_twins_half_scaled")
+    assert (scaled.agent.loss.per_task_advantage, scaled.agent.loss.critic_coeff) == (True, 0.01)
+    assert (half.agent.loss.per_task_advantage, half.agent.loss.critic_coeff) == (False, 0.5)
+    scaled.agent.loss.per_task_advantage, scaled.agent.loss.critic_coeff = False, 0.5
+    assert scaled == half  # nothing else differs
+
+
 def test_drawn_orchards_never_draw_a_probe_map():
     import os
     import sys
