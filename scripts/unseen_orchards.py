@@ -8,7 +8,10 @@ the poison after simulator thinking than after blank, blind or no thinking, and 
 For each twin it prints the real-trial reward under each condition, the thinking value (simulator
 minus the better of blank and none, with its standard error) and the strict value (minus the best of
 blank, blind and none), then each trial's reward after simulator thinking
-(how often the imagined trials taste), then one JSON line. An agent trained with
+(how often the imagined trials taste), then the causal test, then one JSON line. The causal test plays
+simulator thinking with a fruit's worth inside the imagination alone set to +1, 0 and -1, on both twins,
+and prints the fruit eaten in the real trial (its reward over the twin's worth): an agent that eats by
+what it imagined eats most at +1 and least at -1, whatever the fruit is really worth. An agent trained with
 ``curriculum.fresh_kind=orchard_twins`` draws orchards of this kind, so for it these are new layouts of
 a trained kind; ``scripts/lookalike_transfer.py`` holds hand-drawn maps of no training set.
 
@@ -29,16 +32,34 @@ from lookalike_transfer import HEADER, real_trial, row  # noqa: E402  simulator,
 
 from obelisk.agent.checkpoint import load_agent  # noqa: E402
 from obelisk.env import GridWorldEnv  # noqa: E402
+from obelisk.episode import evaluate  # noqa: E402
+from obelisk.schema import ThinkingConfig  # noqa: E402
 from obelisk.tasks import Task, test_task  # noqa: E402
 from obelisk.tasks.orchards import orchard_twins  # noqa: E402
 
 TWINS = {"fruit": 1.0, "poison": -1.0}
+IMAGINED_WORTHS = (1.0, 0.0, -1.0)  # a fruit's worth inside the imagination, in the causal test
 
 
 def maps(n: int, seed: int, twin: str) -> list[Task]:
     """``n`` drawn orchards (deterministic given ``seed``), all as the ``twin`` (fruit or poison)."""
     drawn = orchard_twins(n, torch.Generator().manual_seed(seed))
     return [dataclasses.replace(t, fruit_scale=TWINS[twin], name=f"{t.name}/{twin}") for t in drawn]
+
+
+def causal(agent, tasks: list[Task], worth: float, n_envs: int, seed: int) -> dict[str, dict]:
+    """Fruit eaten in the real trial (and its s.e.) after simulator thinking in which a fruit is worth
+    each of ``IMAGINED_WORTHS``; ``tasks`` are all of one twin, whose fruit is really worth ``worth``.
+
+    The imagination pays a fruit ``thinking.rewards.fruit`` times the task's ``fruit_scale``, so the
+    reward asked for is the imagined worth over the twin's."""
+    out = {}
+    for imagined in IMAGINED_WORTHS:
+        rewards = {name: None for name in ThinkingConfig().rewards} | {"fruit": imagined / worth}
+        result = evaluate(agent, {}, ThinkingConfig(mode="simulator", rewards=rewards), n_envs, seed, task=tasks)
+        eaten = result["trial_reward"][-1] / worth
+        out[str(imagined)] = {"eaten": round(eaten, 4), "se": round(result["trial_reward_se"][-1] / abs(worth), 4)}
+    return out
 
 
 def main() -> None:
@@ -61,6 +82,10 @@ def main() -> None:
     print("\nafter simulator thinking, reward: trials 1 / 2 / 3 / real")
     for twin, r in rows.items():
         print(f"{twin:<8}{' / '.join(f'{v:.3f}' for v in r['simulator']['trials'])}")
+    print("\ncausal test: fruit eaten in the real trial, imagined worth " + " / ".join(map(str, IMAGINED_WORTHS)))
+    for twin, worth in TWINS.items():
+        rows[twin]["causal"] = table = causal(agent, maps(args.maps, args.map_seed, twin), worth, args.envs, args.seed)
+        print(f"{twin:<8}" + " / ".join(f"{v['eaten']:.3f} ({v['se']:.3f})" for v in table.values()))
     print(json.dumps({"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs, **rows}))
 
 

@@ -12,7 +12,7 @@ from obelisk.tasks import test_task
 from conftest import ROOT
 
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from unseen_orchards import maps  # noqa: E402
+from unseen_orchards import causal, maps  # noqa: E402
 
 
 def test_the_twins_are_the_same_maps_and_differ_only_in_what_the_fruit_pays():
@@ -34,3 +34,15 @@ def test_fruit_only_pays_and_poison_only_costs():
     fruit = evaluate(agent, {}, thinking, 64, 0, task=maps(8, seed=2, twin="fruit"))["trial_reward"]
     poison = evaluate(agent, {}, thinking, 64, 0, task=maps(8, seed=2, twin="poison"))["trial_reward"]
     assert len(fruit) == 4 and all(r >= 0 for r in fruit) and all(r <= 0 for r in poison)
+
+
+def test_the_causal_test_at_each_twins_true_worth_is_plain_simulator_thinking():
+    probe = GridWorldEnv([test_task()])
+    agent, _ = load_agent(os.path.join(ROOT, "checkpoints/cpu/agent.pt"), probe.observation_spec, probe.action_spec)
+    thinking = ThinkingConfig(mode="simulator")
+    for twin, worth in (("fruit", 1.0), ("poison", -1.0)):
+        tasks = maps(4, seed=2, twin=twin)
+        table = causal(agent, tasks, worth, 32, 0)
+        plain = evaluate(agent, {}, thinking, 32, 0, task=tasks)["trial_reward"][-1]
+        assert table[str(worth)]["eaten"] == round(plain / worth, 4)  # the imagination as the env
+        assert list(table) == ["1.0", "0.0", "-1.0"] and all(v["eaten"] >= 0 for v in table.values())
