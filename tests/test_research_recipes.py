@@ -309,5 +309,6 @@ def test_drawn_orchards_never_draw_a_probe_map():
     from unseen_orchards import maps as unseen
 
     probes = {t.rows for t in maps()} | {t.rows for t in unseen(50, 1, "fruit")}
-    drawn = orchard_twins(60000, torch.Generator().manual_seed(0))  # as many as 3000 episodes of 20 draw
-    assert not probes & {t.rows for t in drawn}
+    for seed in (0, 2):  # the training seeds of docs/results.md's drawn orchard runs
+        drawn = orchard_twins(60000, torch.Generator().manual_seed(seed))  # as many as 3000 episodes of 20 draw
+        assert not probes & {t.rows for t in drawn}
