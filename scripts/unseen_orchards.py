@@ -13,7 +13,9 @@ simulator thinking with a fruit's worth inside the imagination alone set to +1, 
 and prints the fruit eaten in the real trial (its reward over the twin's worth): an agent that eats by
 what it imagined eats most at +1 and least at -1, whatever the fruit is really worth. An agent trained with
 ``curriculum.fresh_kind=orchard_twins`` draws orchards of this kind, so for it these are new layouts of
-a trained kind; ``scripts/lookalike_transfer.py`` holds hand-drawn maps of no training set.
+a trained kind; ``scripts/lookalike_transfer.py`` holds hand-drawn maps of no training set. A pool of
+``seed=S`` draws its orchards from the stream of ``--map-seed S``, so the probe's seed must not be the
+training run's (``tests/test_research_recipes.py`` checks seeds 0 and 2 against ``--map-seed 1``).
 
     python scripts/unseen_orchards.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1]
 """
