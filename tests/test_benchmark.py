@@ -192,9 +192,18 @@ def test_the_symmetry_script_plays_the_eight_symmetries_of_the_test_map(tmp_path
         assert r["thinking_value"] == round(r["simulator"] - max(r["blank"], r["none"]), 4)
 
 
-def test_the_imagined_events_script_zeroes_each_reward_event_in_the_imagination_alone(tmp_path):
-    """scripts/imagined_events.py: the benchmark's three conditions, then one per reward event of
-    ``conf/env/gridworld.yaml``, each on every map of the split."""
+@pytest.mark.parametrize(
+    "family, decoy, cells",
+    [
+        ("barricade", ["decoy"], ["fruit_tree", "pickable", "zombie"]),
+        ("test", [], ["angel", "cow", "diggable", "killer", "stone", "zombie"]),
+    ],
+)
+def test_the_imagined_events_script_zeroes_each_event_and_hides_each_cell_in_the_imagination_alone(
+    family, decoy, cells
+):
+    """scripts/imagined_events.py: the benchmark's three conditions, a decoy where the split has several
+    maps, one per reward event of ``conf/env/gridworld.yaml``, then one per kind of cell on the maps."""
     import json
     import subprocess
     import sys
@@ -202,7 +211,7 @@ def test_the_imagined_events_script_zeroes_each_reward_event_in_the_imagination_
     from conftest import ROOT
 
     out = subprocess.run(
-        [sys.executable, "scripts/imagined_events.py", "--threads", "1", "eval.n_envs=4"],
+        [sys.executable, "scripts/imagined_events.py", "--threads", "1", "--family", family, "eval.n_envs=4"],
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -211,5 +220,24 @@ def test_the_imagined_events_script_zeroes_each_reward_event_in_the_imagination_
     ).stdout
     rows = json.loads(out.splitlines()[-1])["real_trial"]
     events = ["zombie_killed", "zombie_killed_by_angel", "cow_killed", "fruit", "zombie_touch"]
-    assert list(rows) == ["simulator", "blank", "none", "decoy"] + [f"{e}=0" for e in events]
+    expected = ["simulator", "blank", "none", *decoy] + [f"{e}=0" for e in events] + [f"hidden={c}" for c in cells]
+    assert list(rows) == expected
     assert all(0.0 <= r["solved"] <= 1.0 and r["n_envs"] == rows["simulator"]["n_envs"] for r in rows.values())
+
+
+def test_hiding_a_cell_the_map_lacks_plays_exactly_plain_simulator_thinking(one_thread):
+    """A probe runs through its own env (``obelisk.research.probes``); hiding a cell the test map lacks
+    must leave every figure as plain simulator thinking gives it, so that a hidden cell's effect is its own."""
+    from obelisk.agent.checkpoint import load_agent
+    from obelisk.env import GridWorldEnv
+    from obelisk.episode import evaluate
+    from obelisk.schema import ProbesConfig, ThinkingConfig
+    from obelisk.tasks import test_task
+
+    probe = GridWorldEnv([test_task()])
+    agent, _ = load_agent("checkpoints/cpu/agent.pt", probe.observation_spec, probe.action_spec)
+    play = lambda *hide: evaluate(  # noqa: E731
+        agent, {}, ThinkingConfig(mode="simulator", probes=ProbesConfig(hide=list(hide))), 32, 0
+    )["trial_reward"]
+    assert play("fruit_tree") == play()
+    assert play("zombie")[:3] != play()[:3]  # a cell the map holds is hidden from the imagined trials
