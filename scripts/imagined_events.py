@@ -84,7 +84,7 @@ def real_trial(agent, family, tasks, condition: Condition, cfg) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--family", default="barricade")
+    parser.add_argument("--family", default="barricade", help=f"a benchmark family, or {TEST!r}: the test task")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("overrides", nargs="*")
     args = parser.parse_args()
@@ -92,7 +92,10 @@ def main() -> None:
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
         cfg = compose("config", overrides=["thinking=simulator", "run_dir=unused", *args.overrides])
     agent, _ = load_models(cfg, need_worldmodel=False)
-    family = None if args.family == TEST else get_family(args.family)
+    try:
+        family = None if args.family == TEST else get_family(args.family)
+    except ValueError as err:  # an unknown family: one line, naming it
+        parser.error(str(err))
     tasks = (
         [test_task()]
         if family is None
