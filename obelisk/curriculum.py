@@ -29,7 +29,7 @@ from obelisk.choices import BASELINES, FRESH_KINDS, ROOM_FRESH_KINDS
 from obelisk.tasks.families.suite import withheld_combinations
 from obelisk.env.gridworld import check_not_withheld
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
-from obelisk.tasks.orchards import orchard_twins
+from obelisk.tasks.orchards import orchard_room_twins, orchard_twins
 from obelisk.tasks.rooms import fruit_rooms
 from obelisk.tasks import library
 from obelisk.tasks.task import Task, tasks_from_state, tasks_state
@@ -82,8 +82,9 @@ class TaskPool:
             (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside),
             ``porous_rooms`` (the same, each wall cell a door at even odds, more killers),
             ``doorstep_rooms`` (porous rooms, the agent beside a door, its killers beside it),
-            ``door_rows`` (``dig_to_trees`` drawn anew: rows of doors and trees, killers ringing the agent) or
-            ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds).
+            ``door_rows`` (``dig_to_trees`` drawn anew: rows of doors and trees, killers ringing the agent),
+            ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds)
+            or ``orchard_room_twins`` (half of those, half doorstep rooms so twinned).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
@@ -192,6 +193,8 @@ class TaskPool:
             tasks = fruit_rooms(self.fresh_tasks, self.rng, kind=ROOM_FRESH_KINDS[self.fresh_kind])
         elif self.fresh_kind == "orchard_twins":
             tasks = orchard_twins(self.fresh_tasks, self.rng)
+        elif self.fresh_kind == "orchard_room_twins":
+            tasks = orchard_room_twins(self.fresh_tasks, self.rng)
         else:
             tasks = random_tasks(self.fresh_tasks, self.rng, withheld=self.guarded, p_rooms=self.fresh_rooms)
         check_not_withheld(tasks, self.guarded)

@@ -15,9 +15,16 @@ what it imagined eats most at +1 and least at -1, whatever the fruit is really w
 ``curriculum.fresh_kind=orchard_twins`` draws orchards of this kind, so for it these are new layouts of
 a trained kind; ``scripts/lookalike_transfer.py`` holds hand-drawn maps of no training set. A pool of
 ``seed=S`` draws its orchards from the stream of ``--map-seed S``, so the probe's seed must not be the
-training run's (``tests/test_research_recipes.py`` checks seeds 0 and 2 against ``--map-seed 1``).
+training run's: the probe refuses the seed the agent's manifest names (``tests/test_research_recipes.py``
+checks seeds 0 and 2 against ``--map-seed 1``).
 
-    python scripts/unseen_orchards.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1]
+``--kind`` draws fruit rooms of ``obelisk.tasks.rooms`` instead (``doorstep``, ``porous`` or ``one_door``),
+each played as both twins in the same way: their trees are reached only by digging in, so the taste is
+had only by acting through a door. Rooms have few layouts, so a room probe's maps are mostly layouts an
+agent trained on ``curriculum.fresh_kind=orchard_room_twins`` has drawn; what it never saw is which twin
+a map is, and each is played as both.
+
+    python scripts/unseen_orchards.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] [--kind doorstep]
 """
 
 import argparse
@@ -38,15 +45,29 @@ from obelisk.episode import evaluate  # noqa: E402
 from obelisk.schema import ThinkingConfig  # noqa: E402
 from obelisk.tasks import Task, test_task  # noqa: E402
 from obelisk.tasks.orchards import orchard_twins  # noqa: E402
+from obelisk.tasks.rooms import ROOM_KINDS, fruit_rooms  # noqa: E402
 
 TWINS = {"fruit": 1.0, "poison": -1.0}
 IMAGINED_WORTHS = (1.0, 0.0, -1.0)  # a fruit's worth inside the imagination, in the causal test
 
 
-def maps(n: int, seed: int, twin: str) -> list[Task]:
-    """``n`` drawn orchards (deterministic given ``seed``), all as the ``twin`` (fruit or poison)."""
-    drawn = orchard_twins(n, torch.Generator().manual_seed(seed))
+KINDS = ("orchard", *(kind for kind in ROOM_KINDS if kind != "door_rows"))
+
+
+def maps(n: int, seed: int, twin: str, kind: str = "orchard") -> list[Task]:
+    """``n`` drawn orchards or fruit rooms of ``kind`` (deterministic given ``seed``), all as the ``twin``
+    (fruit or poison)."""
+    generator = torch.Generator().manual_seed(seed)
+    drawn = orchard_twins(n, generator) if kind == "orchard" else fruit_rooms(n, generator, kind=kind)
     return [dataclasses.replace(t, fruit_scale=TWINS[twin], name=f"{t.name}/{twin}") for t in drawn]
+
+
+def check_map_seed(map_seed: int, manifest: dict, agent: str) -> None:
+    """Refuse the map stream the agent's training pool drew its orchards from: ``seed=S`` draws
+    ``--map-seed S``'s."""
+    if str(manifest.get("seed")) == str(map_seed):
+        drew = f"the stream {agent}'s training pool drew (seed={map_seed})"
+        raise SystemExit(f"--map-seed {map_seed} is {drew}; choose another")
 
 
 def causal(agent, tasks: list[Task], worth: float, n_envs: int, seed: int) -> dict[str, dict]:
@@ -70,25 +91,29 @@ def main() -> None:
     parser.add_argument("--envs", type=int, default=1000)
     parser.add_argument("--maps", type=int, default=50)
     parser.add_argument("--map-seed", type=int, default=1)
+    parser.add_argument("--kind", choices=KINDS, default="orchard")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--threads", type=int, default=2)
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     probe = GridWorldEnv([test_task()])
-    agent, _ = load_agent(args.agent, probe.observation_spec, probe.action_spec)
+    agent, manifest = load_agent(args.agent, probe.observation_spec, probe.action_spec)
+    check_map_seed(args.map_seed, manifest, args.agent)
     rows = {}
     print(f"{'twin':<8}{HEADER}")
     for twin in TWINS:
-        rows[twin] = r = real_trial(agent, maps(args.maps, args.map_seed, twin), args.envs, args.seed)
+        rows[twin] = r = real_trial(agent, maps(args.maps, args.map_seed, twin, args.kind), args.envs, args.seed)
         print(row(f"{twin:<8}", r))
     print("\nafter simulator thinking, reward: trials 1 / 2 / 3 / real")
     for twin, r in rows.items():
         print(f"{twin:<8}{' / '.join(f'{v:.3f}' for v in r['simulator']['trials'])}")
     print("\ncausal test: fruit eaten in the real trial, imagined worth " + " / ".join(map(str, IMAGINED_WORTHS)))
     for twin, worth in TWINS.items():
-        rows[twin]["causal"] = table = causal(agent, maps(args.maps, args.map_seed, twin), worth, args.envs, args.seed)
+        tasks = maps(args.maps, args.map_seed, twin, args.kind)
+        rows[twin]["causal"] = table = causal(agent, tasks, worth, args.envs, args.seed)
         print(f"{twin:<8}" + " / ".join(f"{v['eaten']:.3f} ({v['se']:.3f})" for v in table.values()))
-    print(json.dumps({"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs, **rows}))
+    header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "kind": args.kind, "envs": args.envs}
+    print(json.dumps(header | rows))
 
 
 if __name__ == "__main__":

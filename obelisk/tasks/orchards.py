@@ -7,11 +7,17 @@ several maps. Fruit trees and stone only; none is built from a test, benchmark o
 (``tests/test_research_recipes.py``).
 
 ``orchard_twins`` draws such maps anew, each one fruit or poison at even odds, so that on them only an
-imagined taste says whether to eat (``curriculum.fresh_kind=orchard_twins``).
+imagined taste says whether to eat (``curriculum.fresh_kind=orchard_twins``). ``room_twin`` does the
+same for a fruit room of ``obelisk.tasks.rooms``, whose trees are reached only by digging in, so that
+the taste is had only by acting through a door; ``orchard_room_twins`` draws half of each
+(``curriculum.fresh_kind=orchard_room_twins``).
 
 >>> twins = orchard_twins(4, torch.Generator().manual_seed(0))
 >>> [t.name for t in twins], sorted({t.fruit_scale for t in twins})
 (['orchard0', 'orchard1', 'orchard2', 'orchard3'], [-1.0, 1.0])
+>>> mixed = orchard_room_twins(4, torch.Generator().manual_seed(0))
+>>> [t.name for t in mixed], [any(C.DIGGABLE in row for row in t.rows) for t in mixed]
+(['orchard0', 'orchard1', 'room2', 'room3'], [False, False, True, True])
 """
 
 from dataclasses import replace
@@ -19,6 +25,7 @@ from dataclasses import replace
 import torch
 
 from obelisk.env import cells as C
+from obelisk.tasks.rooms import fruit_room
 from obelisk.tasks.task import Task
 
 TREES = (2, 8)  # the fewest and most fruit trees on a drawn orchard
@@ -72,11 +79,28 @@ def orchard_twin(generator: torch.Generator, name: str) -> Task:
     cells = torch.randperm(C.N_CELLS, generator=generator)[: 1 + n_trees + n_stones]
     grid = torch.zeros(C.N_CELLS, dtype=torch.uint8)
     grid[cells[0]], grid[cells[1 : 1 + n_trees]], grid[cells[1 + n_trees :]] = C.AGENT, C.TREE, C.STONE
-    poison = bool(torch.rand((), generator=generator) < 0.5)
     rows = tuple(tuple(int(v) for v in row) for row in grid.view(C.SIZE, C.SIZE))
-    return replace(Task(rows, name=name), fruit_scale=-1.0 if poison else 1.0)
+    return _fruit_or_poison(Task(rows, name=name), generator)
+
+
+def _fruit_or_poison(task: Task, generator: torch.Generator) -> Task:
+    """``task`` with its fruit paying 1 or, at even odds, costing 1."""
+    poison = bool(torch.rand((), generator=generator) < 0.5)
+    return replace(task, fruit_scale=-1.0 if poison else 1.0)
+
+
+def room_twin(generator: torch.Generator, name: str, kind: str = "doorstep") -> Task:
+    """One fruit room of ``kind`` (``obelisk.tasks.rooms.ROOM_KINDS``), fruit or poison at even odds."""
+    return _fruit_or_poison(fruit_room(generator, name, kind), generator)
 
 
 def orchard_twins(n: int, generator: torch.Generator, prefix: str = "orchard") -> list[Task]:
     """``n`` drawn orchards named ``f"{prefix}{i}"``; deterministic given ``generator``."""
     return [orchard_twin(generator, f"{prefix}{i}") for i in range(n)]
+
+
+def orchard_room_twins(n: int, generator: torch.Generator) -> list[Task]:
+    """``n`` drawn twins: the first half orchards (``orchard<i>``), the rest doorstep rooms (``room<i>``)."""
+    half = n // 2
+    orchards = orchard_twins(half, generator)
+    return orchards + [room_twin(generator, f"room{i}") for i in range(half, n)]
