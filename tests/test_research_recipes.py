@@ -295,7 +295,6 @@ def test_experiment_drawn_orchard_twins_half_scaled_differs_only_in_the_gradient
 
 
 def test_experiment_orchard_room_twins_draws_half_its_slots_as_doorstep_rooms_fruit_or_poison():
-    from obelisk.curriculum import TaskPool
     from obelisk.env import cells as C
 
     every = compose_config("run_dir=unused", "experiment=research/drawn_orchard_twins")
@@ -310,34 +309,6 @@ def test_experiment_orchard_room_twins_draws_half_its_slots_as_doorstep_rooms_fr
     assert worths == {(False, 1.0), (False, -1.0), (True, 1.0), (True, -1.0)}
     rooms.curriculum.fresh_kind = "orchard_twins"
     assert rooms == every  # nothing else differs
-
-
-def test_the_orchard_probe_refuses_the_stream_its_agents_pool_drew():
-    import os
-    import sys
-
-    from conftest import ROOT
-
-    sys.path.insert(0, os.path.join(ROOT, "scripts"))
-    from unseen_orchards import check_map_seed
-
-    check_map_seed(1, {"seed": "0"}, "agent.pt")
-    with pytest.raises(SystemExit, match=r"^--map-seed 0 is the stream agent.pt's training pool drew"):
-        check_map_seed(0, {"seed": "0"}, "agent.pt")
-
-
-def test_the_room_probe_plays_each_drawn_room_as_both_twins():
-    import os
-    import sys
-
-    from conftest import ROOT
-
-    sys.path.insert(0, os.path.join(ROOT, "scripts"))
-    from unseen_orchards import maps
-
-    fruit, poison = maps(20, 1, "fruit", "doorstep"), maps(20, 1, "poison", "doorstep")
-    assert [t.rows for t in fruit] == [t.rows for t in poison] and len({t.rows for t in fruit}) == 20
-    assert {t.fruit_scale for t in fruit} == {1.0} and {t.fruit_scale for t in poison} == {-1.0}
 
 
 def test_drawn_orchards_never_draw_a_probe_map():

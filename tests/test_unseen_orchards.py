@@ -3,8 +3,11 @@
 import os
 import sys
 
+import pytest
+
 from obelisk.agent import load_agent
 from obelisk.env import GridWorldEnv
+from obelisk.env import cells as C
 from obelisk.episode import evaluate
 from obelisk.schema import ThinkingConfig
 from obelisk.tasks import test_task
@@ -12,13 +15,26 @@ from obelisk.tasks import test_task
 from conftest import ROOT
 
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from unseen_orchards import causal, maps  # noqa: E402
+from unseen_orchards import causal, check_map_seed, maps  # noqa: E402
 
 
 def test_the_twins_are_the_same_maps_and_differ_only_in_what_the_fruit_pays():
     fruit, poison = maps(30, seed=1, twin="fruit"), maps(30, seed=1, twin="poison")
     assert [t.rows for t in fruit] == [t.rows for t in poison] and len({t.rows for t in fruit}) == 30
     assert {t.fruit_scale for t in fruit} == {1.0} and {t.fruit_scale for t in poison} == {-1.0}
+
+
+def test_the_room_probe_plays_each_drawn_room_as_both_twins():
+    fruit, poison = maps(20, seed=1, twin="fruit", kind="doorstep"), maps(20, seed=1, twin="poison", kind="doorstep")
+    assert [t.rows for t in fruit] == [t.rows for t in poison] and len({t.rows for t in fruit}) == 20
+    assert all(any(C.DIGGABLE in row for row in t.rows) for t in fruit)  # each tree behind a door
+    assert {t.fruit_scale for t in fruit} == {1.0} and {t.fruit_scale for t in poison} == {-1.0}
+
+
+def test_the_probe_refuses_the_stream_its_agents_training_pool_drew():
+    check_map_seed(1, {"seed": "0"}, "agent.pt")
+    with pytest.raises(SystemExit, match=r"^--map-seed 0 is the stream agent.pt's training pool drew \(seed=0\)"):
+        check_map_seed(0, {"seed": "0"}, "agent.pt")
 
 
 def test_the_first_orchard_of_seed_1_is_this_map():  # the probe's maps stay the same maps
