@@ -8,7 +8,8 @@
 # Run warm-started from research/drawn_orchard_twins at 3000 (train.init_agent: weights only, a fresh
 # optimiser and pool). Not test-derived: fruit trees, stone, diggable and killers only, nothing built from a
 # test, benchmark or probe map (tests/test_research_recipes.py).
-# Checkpoint rule, fixed before the run: the last episode's weights (1500), reported by
+# Checkpoint rule, fixed before the run: the last episode's weights at 1500 and then, whatever 1500 shows,
+# at 3000 (resume=true train.episodes=3000), each reported by
 # scripts/unseen_orchards.py --kind doorstep (50 rooms of --map-seed 1, 1000 envs) under the rule of
 # docs/results.md's section "Orchard rooms: a taste behind a door".
 #   python run.py experiment=research/orchard_room_twins stage=train_agent \
