@@ -92,6 +92,7 @@ class CurriculumConfig:
     fresh_tasks: int = 0  # last pool slots redrawn from the generator every episode (not in the paper)
     fresh_rooms: float = 0.5  # the probability that a fresh random task has rooms
     fresh_kind: str = "random"  # what the fresh slots draw (choices.FRESH_KINDS)
+    room_poison: float = 0.5  # the probability that a room twin's fruit is a poison (orchard_room_twins)
 
 
 @dataclass

@@ -311,6 +311,24 @@ def test_experiment_orchard_room_twins_draws_half_its_slots_as_doorstep_rooms_fr
     assert rooms == every  # nothing else differs
 
 
+def test_experiment_orchard_room_twins_mostly_fruit_makes_a_quarter_of_its_rooms_poison():
+    from obelisk.env import cells as C
+
+    half = compose_config("run_dir=unused", "experiment=research/orchard_room_twins")
+    mostly = compose_config("run_dir=unused", "experiment=research/orchard_room_twins_mostly_fruit")
+    pool = TaskPool(**{k: v for k, v in mostly.curriculum.items() if k != "_target_"}, seed=0)
+    rooms = orchards = 0
+    for _ in range(100):
+        pool.refresh()
+        for task in pool.tasks:
+            is_room = any(C.DIGGABLE in row for row in task.rows)
+            rooms += is_room and task.fruit_scale < 0
+            orchards += not is_room and task.fruit_scale < 0
+    assert 200 <= rooms <= 300 and 450 <= orchards <= 550  # of 1000 each: a quarter, and still half
+    mostly.curriculum.room_poison = 0.5
+    assert mostly == half  # nothing else differs
+
+
 def test_drawn_orchards_never_draw_a_probe_map():
     import os
     import sys

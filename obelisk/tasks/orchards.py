@@ -83,15 +83,16 @@ def orchard_twin(generator: torch.Generator, name: str) -> Task:
     return _fruit_or_poison(Task(rows, name=name), generator)
 
 
-def _fruit_or_poison(task: Task, generator: torch.Generator) -> Task:
-    """``task`` with its fruit paying 1 or, at even odds, costing 1."""
-    poison = bool(torch.rand((), generator=generator) < 0.5)
+def _fruit_or_poison(task: Task, generator: torch.Generator, p_poison: float = 0.5) -> Task:
+    """``task`` with its fruit paying 1 or, with probability ``p_poison``, costing 1."""
+    poison = bool(torch.rand((), generator=generator) < p_poison)
     return replace(task, fruit_scale=-1.0 if poison else 1.0)
 
 
-def room_twin(generator: torch.Generator, name: str, kind: str = "doorstep") -> Task:
-    """One fruit room of ``kind`` (``obelisk.tasks.rooms.ROOM_KINDS``), fruit or poison at even odds."""
-    return _fruit_or_poison(fruit_room(generator, name, kind), generator)
+def room_twin(generator: torch.Generator, name: str, kind: str = "doorstep", p_poison: float = 0.5) -> Task:
+    """One fruit room of ``kind`` (``obelisk.tasks.rooms.ROOM_KINDS``), its fruit a poison with probability
+    ``p_poison``."""
+    return _fruit_or_poison(fruit_room(generator, name, kind), generator, p_poison)
 
 
 def orchard_twins(n: int, generator: torch.Generator, prefix: str = "orchard") -> list[Task]:
@@ -99,8 +100,9 @@ def orchard_twins(n: int, generator: torch.Generator, prefix: str = "orchard") -
     return [orchard_twin(generator, f"{prefix}{i}") for i in range(n)]
 
 
-def orchard_room_twins(n: int, generator: torch.Generator) -> list[Task]:
-    """``n`` drawn twins: the first half orchards (``orchard<i>``), the rest doorstep rooms (``room<i>``)."""
+def orchard_room_twins(n: int, generator: torch.Generator, room_poison: float = 0.5) -> list[Task]:
+    """``n`` drawn twins: the first half orchards (``orchard<i>``, fruit or poison at even odds), the rest
+    doorstep rooms (``room<i>``), each a poison with probability ``room_poison``."""
     half = n // 2
     orchards = orchard_twins(half, generator)
-    return orchards + [room_twin(generator, f"room{i}") for i in range(half, n)]
+    return orchards + [room_twin(generator, f"room{i}", p_poison=room_poison) for i in range(half, n)]
