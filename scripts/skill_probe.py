@@ -35,7 +35,7 @@ from obelisk.train.agent import AgentTrainer
 CONF = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "conf")
 
 
-def main() -> None:
+def parse_args() -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=400)
     parser.add_argument("--envs", type=int, default=500)
@@ -54,8 +54,12 @@ def main() -> None:
         help="score each task's mirror image (left-right) instead: one-sided skills show",
     )
     parser.add_argument("overrides", nargs="*")
-    args = parser.parse_args()
-    torch.set_num_threads(args.threads)
+    return parser.parse_args()
+
+
+def trained(args: argparse.Namespace) -> tuple[AgentTrainer, list, float]:
+    """The trainer with its agent trained for ``--episodes`` (or loaded from ``--agent``), the tasks to
+    score, and the seconds that training (or loading) took."""
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
         cfg = compose(
             "config",
@@ -78,17 +82,35 @@ def main() -> None:
     start = time.time()
     if args.agent:
         trainer.agent, _ = load_agent(args.agent, *_specs())
-    else:
-        for episode in range(args.episodes):
-            metrics = trainer.step()
-            if (episode + 1) % 50 == 0:
-                print(
-                    f"episode {episode + 1}: last-trial reward {metrics[f'train/trial{_trials(cfg)}_reward']:.2f}, "
-                    f"entropy {metrics['train/entropy']:.3f}, {time.time() - start:.0f} s",
-                    flush=True,
-                )
-        trainer.save()
-    train_s = time.time() - start
+        return trainer, tasks, time.time() - start
+    for episode in range(args.episodes):
+        metrics = trainer.step()
+        if (episode + 1) % 50 == 0:
+            print(
+                f"episode {episode + 1}: last-trial reward {metrics[f'train/trial{_trials(cfg)}_reward']:.2f}, "
+                f"entropy {metrics['train/entropy']:.3f}, {time.time() - start:.0f} s",
+                flush=True,
+            )
+    trainer.save()
+    return trainer, tasks, time.time() - start
+
+
+def print_table(trials: dict[str, list[float]]) -> float:
+    """The markdown table of each task's trial rewards; returns the mean last-trial reward."""
+    n = len(next(iter(trials.values())))
+    print("| task | last-trial reward |" + "".join(f" trial {k + 1} |" for k in range(n - 1)))
+    print("|---|---|" + "---|" * (n - 1))
+    for name, by_trial in trials.items():
+        print(f"| {name} | {by_trial[-1]:.3f} |" + "".join(f" {r:.3f} |" for r in by_trial[:-1]))
+    mean = sum(by_trial[-1] for by_trial in trials.values()) / len(trials)
+    print(f"| mean | {mean:.3f} |")
+    return mean
+
+
+def main() -> None:
+    args = parse_args()
+    torch.set_num_threads(args.threads)
+    trainer, tasks, train_s = trained(args)
     if args.mirror:  # trained as configured, scored on the mirror images
         tasks = [dataclasses.replace(task.flip_lr(), name=f"{task.name} (mirrored)") for task in tasks]
     # thinking.rewards overrides (e.g. thinking.rewards.fruit=-1.0) act inside the imagination, as in evaluate
@@ -100,30 +122,16 @@ def main() -> None:
         ]
         for task in tasks
     }
-    rewards = {name: by_trial[-1] for name, by_trial in trials.items()}
-    n = len(next(iter(trials.values())))
-    print("| task | last-trial reward |" + "".join(f" trial {k + 1} |" for k in range(n - 1)))
-    print("|---|---|" + "---|" * (n - 1))
-    for name, by_trial in trials.items():
-        print(f"| {name} | {by_trial[-1]:.3f} |" + "".join(f" {r:.3f} |" for r in by_trial[:-1]))
-    mean = sum(rewards.values()) / len(rewards)
-    print(f"| mean | {mean:.3f} |")
-    print(
-        json.dumps(
-            {
-                "episodes": 0 if args.agent else args.episodes,
-                "train_s": round(train_s, 1),
-                "s_per_episode": round(train_s / max(args.episodes, 1), 3) if not args.agent else None,
-                "mean": round(mean, 3),
-                "rewards": rewards,
-                "trials": trials,
-                "blank": args.blank,
-                "mirror": args.mirror,
-                "task": args.task,
-                "overrides": args.overrides,
-            }
-        )
-    )
+    mean = print_table(trials)
+    summary = {
+        "episodes": 0 if args.agent else args.episodes,
+        "train_s": round(train_s, 1),
+        "s_per_episode": round(train_s / max(args.episodes, 1), 3) if not args.agent else None,
+        "mean": round(mean, 3),
+        "rewards": {name: by_trial[-1] for name, by_trial in trials.items()},
+        "trials": trials,
+    }
+    print(json.dumps(summary | {k: getattr(args, k) for k in ("blank", "mirror", "task", "overrides")}))
 
 
 def _trials(cfg) -> int:
