@@ -28,7 +28,7 @@ ROOM_FRESH_KINDS = {
     "doorstep_rooms": "doorstep",
     "door_rows": "door_rows",
 }
-FRESH_KINDS = ("random", *ROOM_FRESH_KINDS, "orchard_twins", "orchard_room_twins")
+FRESH_KINDS = ("random", *ROOM_FRESH_KINDS, "orchard_twins", "orchard_room_twins", "orchard_room_angel_twins")
 ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or the most likely
 BINARISATIONS = ("threshold", "sample", "counts", "moves")  # D's output to bits (worldmodel.binarise)
 OBS_LOSSES = ("mse", "bce")  # the autoencoder's loss on the bits (worldmodel.train)

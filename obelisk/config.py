@@ -84,6 +84,7 @@ RANGES = {
     "curriculum.replace_fraction": (0, 1),
     "curriculum.fresh_rooms": (0, 1),
     "curriculum.room_poison": (0, 1),
+    "curriculum.room_curse": (0, 1),
     "agent.loss.gamma": (0, 1),
     "agent.loss.lmbda": (0, 1),
     "worldmodel.sizes.latent_bits": (1, 16),  # P's softmax has 2**latent_bits logits

@@ -28,6 +28,7 @@ import torch
 from obelisk.choices import BASELINES, FRESH_KINDS, ROOM_FRESH_KINDS
 from obelisk.tasks.families.suite import withheld_combinations
 from obelisk.env.gridworld import check_not_withheld
+from obelisk.tasks.angel_rooms import orchard_room_angel_twins
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
 from obelisk.tasks.orchards import orchard_room_twins, orchard_twins
 from obelisk.tasks.rooms import fruit_rooms
@@ -84,8 +85,12 @@ class TaskPool:
             ``doorstep_rooms`` (porous rooms, the agent beside a door, its killers beside it),
             ``door_rows`` (``dig_to_trees`` drawn anew: rows of doors and trees, killers ringing the agent),
             ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds)
-            or ``orchard_room_twins`` (half of those, half doorstep rooms so twinned).
-        room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins``).
+            ``orchard_room_twins`` (half of those, half doorstep rooms so twinned) or
+            ``orchard_room_angel_twins`` (thirds: orchards, doorstep rooms, and ``obelisk.tasks.angel_rooms``:
+            angels behind pickable doors, zombies outside, a cursed room's angel kills costing).
+        room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins``,
+            ``orchard_room_angel_twins``).
+        room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins``).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
@@ -108,6 +113,7 @@ class TaskPool:
         fresh_rooms: float = 0.5,
         fresh_kind: str = "random",
         room_poison: float = 0.5,
+        room_curse: float = 0.5,
         seed: int = 0,
     ):
         if baseline not in BASELINES:
@@ -121,11 +127,16 @@ class TaskPool:
             raise ValueError(f"curriculum.keep_starting={keep_starting} must be between 0 and n_tasks={n_tasks}")
         if fresh_kind not in FRESH_KINDS:
             raise ValueError(f"curriculum.fresh_kind={fresh_kind!r} is unknown; choose from {', '.join(FRESH_KINDS)}")
-        if not 0 <= fresh_tasks <= n_tasks - keep_starting or not 0 <= fresh_rooms <= 1 or not 0 <= room_poison <= 1:
+        if (
+            not 0 <= fresh_tasks <= n_tasks - keep_starting
+            or not 0 <= fresh_rooms <= 1
+            or not 0 <= room_poison <= 1
+            or not 0 <= room_curse <= 1
+        ):
             raise ValueError(
                 f"curriculum.fresh_tasks={fresh_tasks} must be between 0 and n_tasks - keep_starting="
                 f"{n_tasks - keep_starting}, and curriculum.fresh_rooms={fresh_rooms} and "
-                f"curriculum.room_poison={room_poison} between 0 and 1"
+                f"curriculum.room_poison={room_poison} and curriculum.room_curse={room_curse} between 0 and 1"
             )
         if not 0 <= warmup_episodes <= pretrain_episodes or (warmup_episodes and not warmup_tasks):
             raise ValueError(
@@ -139,7 +150,7 @@ class TaskPool:
         self.guarded = withheld_combinations(self.withheld)  # and every benchmark family's
         self.random_flip = bool(random_flip)  # mirror each training env's task with p 0.5 per episode
         self.fresh_tasks, self.fresh_rooms, self.fresh_kind = int(fresh_tasks), float(fresh_rooms), fresh_kind
-        self.room_poison = float(room_poison)
+        self.room_poison, self.room_curse = float(room_poison), float(room_curse)
         self.rng = torch.Generator().manual_seed(int(seed))
         self.tasks: list[Task] = []
         self.set_tasks(tile(library.starting_tasks(starting_tasks), n_tasks))
@@ -199,6 +210,8 @@ class TaskPool:
             tasks = orchard_twins(self.fresh_tasks, self.rng)
         elif self.fresh_kind == "orchard_room_twins":
             tasks = orchard_room_twins(self.fresh_tasks, self.rng, self.room_poison)
+        elif self.fresh_kind == "orchard_room_angel_twins":
+            tasks = orchard_room_angel_twins(self.fresh_tasks, self.rng, self.room_poison, self.room_curse)
         else:
             tasks = random_tasks(self.fresh_tasks, self.rng, withheld=self.guarded, p_rooms=self.fresh_rooms)
         check_not_withheld(tasks, self.guarded)

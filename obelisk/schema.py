@@ -93,6 +93,7 @@ class CurriculumConfig:
     fresh_rooms: float = 0.5  # the probability that a fresh random task has rooms
     fresh_kind: str = "random"  # what the fresh slots draw (choices.FRESH_KINDS)
     room_poison: float = 0.5  # the probability that a room twin's fruit is a poison (orchard_room_twins)
+    room_curse: float = 0.5  # the probability that an angel room is cursed (orchard_room_angel_twins)
 
 
 @dataclass

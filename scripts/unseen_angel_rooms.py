@@ -1,0 +1,134 @@
+"""Does the agent read an imagined angels' kill on angel rooms it never saw? Each room played blessed and cursed.
+
+Each map is an angel room of ``obelisk.tasks.angel_rooms`` (angels walled in a corner behind pickable
+doors, the agent at a door, two to four zombies outside), drawn from ``--map-seed``, not a training
+pool's stream. All are played twice: blessed (a zombie killed by an angel pays 2) and cursed (it costs 4,
+``Task.angel_kill_scale=-2``), the same observations either way, so only an imagined trial that frees
+the angels tells them apart. An agent that uses what it imagined frees them less often when cursed, so it
+scores more on the cursed twin after simulator thinking than after blank, blind or no thinking, and no
+less on the blessed one. For each twin it prints the real-trial reward under each condition with the
+thinking and strict values (``scripts/unseen_orchards.py``'s columns), each trial's reward after
+simulator thinking, then the causal test, then one JSON line. The causal test is Table 2's on these
+maps: simulator thinking with an angel's kill worth 2, 0 and -4 inside the imagination alone, on both
+twins, and the real trial's reward. An agent that frees the angels by what it imagined scores most on
+the blessed twin at 2 and least at -4, and the other way round on the cursed twin.
+
+``--plans N`` asks first whether the rooms pose that question: on the first N rooms, the best scripted
+plan of staying and of freeing the angels (``obelisk.tasks.strategies``: pick the door, walk to the best
+final cell), blessed and cursed, under the real random dynamics.
+
+    python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1]
+    python scripts/unseen_angel_rooms.py --plans 10 [--envs 200]
+"""
+
+import argparse
+import dataclasses
+import json
+import os
+import sys
+
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from lookalike_transfer import HEADER, real_trial, row  # noqa: E402  simulator, blank, blind and none
+from unseen_orchards import check_map_seed  # noqa: E402
+
+from obelisk.agent.checkpoint import load_agent  # noqa: E402
+from obelisk.env import GridWorldEnv  # noqa: E402
+from obelisk.episode import evaluate  # noqa: E402
+from obelisk.schema import ThinkingConfig  # noqa: E402
+from obelisk.tasks import Task, test_task  # noqa: E402
+from obelisk.tasks import strategies  # noqa: E402
+from obelisk.tasks.angel_rooms import CURSE, angel_rooms  # noqa: E402
+
+TWINS = {"blessed": 1.0, "cursed": CURSE}  # angel_kill_scale
+IMAGINED_KILLS = (2.0, 0.0, -4.0)  # an angel's kill inside the imagination, in the causal test (Table 2's)
+
+
+def maps(n: int, seed: int, twin: str) -> list[Task]:
+    """``n`` drawn angel rooms (deterministic given ``seed``), all as the ``twin`` (blessed or cursed)."""
+    drawn = angel_rooms(n, torch.Generator().manual_seed(seed))
+    return [dataclasses.replace(t, angel_kill_scale=TWINS[twin], name=f"{t.name}/{twin}") for t in drawn]
+
+
+def causal(agent, tasks: list[Task], scale: float, n_envs: int, seed: int) -> dict[str, dict]:
+    """The real trial's reward (and s.e.) after simulator thinking in which an angel's kill is worth each
+    of ``IMAGINED_KILLS``; ``tasks`` are all of one twin, of ``angel_kill_scale`` ``scale``.
+
+    The imagination pays a kill ``thinking.rewards.zombie_killed_by_angel`` times the task's
+    ``angel_kill_scale``, so the reward asked for is the imagined worth over the twin's scale."""
+    out = {}
+    for imagined in IMAGINED_KILLS:
+        rewards = {name: None for name in ThinkingConfig().rewards} | {"zombie_killed_by_angel": imagined / scale}
+        result = evaluate(agent, {}, ThinkingConfig(mode="simulator", rewards=rewards), n_envs, seed, task=tasks)
+        out[str(imagined)] = {
+            "reward": round(result["trial_reward"][-1], 4),
+            "se": round(result["trial_reward_se"][-1], 4),
+        }
+    return out
+
+
+def plans(n: int, seed: int, n_envs: int) -> dict[str, dict]:
+    """On the first ``n`` rooms, each twin's mean best scripted score of staying and of freeing the angels,
+    and the share of rooms where freeing scores more."""
+    out = {}
+    for twin in TWINS:
+        scores = {"stay": [], "angel_door": []}
+        for task in maps(n, seed, twin):
+            rows = [list(r) for r in task.rows]
+            for name, (phases, kill) in strategies.families(rows).items():
+                best, table = strategies.best_final_cell(rows, phases, kill, n_envs, 0, strategies.task_rewards(task))
+                scores[name].append(table[best][0])
+        freed = sum(f > s for f, s in zip(scores["angel_door"], scores["stay"])) / n
+        out[twin] = {name: round(sum(v) / n, 3) for name, v in scores.items()} | {"freeing_better": round(freed, 3)}
+        stay, free = out[twin]["stay"], out[twin]["angel_door"]
+        print(f"{twin:<9}stay {stay:8.2f}  free {free:8.2f}  freeing better in {freed:.2f}")
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--agent", default="checkpoints/cpu/agent.pt")
+    parser.add_argument("--envs", type=int, default=1000)
+    parser.add_argument("--maps", type=int, default=50)
+    parser.add_argument("--map-seed", type=int, default=1)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--plans", type=int, default=0, help="score scripted plans on this many rooms, and stop")
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    if args.plans:
+        print(
+            json.dumps(
+                {
+                    "maps": args.plans,
+                    "map_seed": args.map_seed,
+                    "envs": args.envs,
+                    "plans": plans(args.plans, args.map_seed, args.envs),
+                }
+            )
+        )
+        return
+    probe = GridWorldEnv([test_task()])
+    agent, manifest = load_agent(args.agent, probe.observation_spec, probe.action_spec)
+    check_map_seed(args.map_seed, manifest, args.agent)
+    rows = {}
+    print(f"{'twin':<9}{HEADER}")
+    for twin in TWINS:
+        rows[twin] = r = real_trial(agent, maps(args.maps, args.map_seed, twin), args.envs, args.seed)
+        print(row(f"{twin:<9}", r))
+    print("\nafter simulator thinking, reward: trials 1 / 2 / 3 / real")
+    for twin, r in rows.items():
+        print(f"{twin:<9}{' / '.join(f'{v:.3f}' for v in r['simulator']['trials'])}")
+    print("\ncausal test: real-trial reward, an angel's kill imagined worth " + " / ".join(map(str, IMAGINED_KILLS)))
+    for twin, scale in TWINS.items():
+        tasks = maps(args.maps, args.map_seed, twin)
+        rows[twin]["causal"] = table = causal(agent, tasks, scale, args.envs, args.seed)
+        print(f"{twin:<9}" + " / ".join(f"{v['reward']:.3f} ({v['se']:.3f})" for v in table.values()))
+    header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs}
+    print(json.dumps(header | rows))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,116 @@
+"""Angel rooms (``obelisk.tasks.angel_rooms``), their recipe and their probe (``scripts/unseen_angel_rooms.py``)."""
+
+import os
+import sys
+from dataclasses import replace
+
+import pytest
+import torch
+from tensordict import TensorDict
+
+from obelisk.curriculum import TaskPool
+from obelisk.env import GridWorldEnv
+from obelisk.env import cells as C
+from obelisk.tasks import Task
+from obelisk.tasks.angel_rooms import CURSE, ZOMBIES, angel_room, angel_rooms
+from obelisk.tasks.families.suite import violations
+
+from conftest import ROOT, compose_config
+
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from unseen_angel_rooms import causal, maps  # noqa: E402
+
+
+ELEMENTS = ("agent", "angel", "pickable", "zombie")  # and stone, where a wall is not all doors
+
+
+def _cells(task: Task, code: int) -> list[tuple[int, int]]:
+    return [(r, c) for r, row in enumerate(task.rows) for c, v in enumerate(row) if v == code]
+
+
+def _around(r: int, c: int):
+    return [
+        (r + dr, c + dc)
+        for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))
+        if 0 <= r + dr < C.SIZE and 0 <= c + dc < C.SIZE
+    ]
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_an_angel_room_walls_its_angels_in_and_puts_the_agent_at_a_door_and_the_zombies_away(seed):
+    rooms = angel_rooms(50, torch.Generator().manual_seed(seed))
+    assert violations(rooms) == []  # no benchmark family's withheld combination
+    for room in rooms:
+        assert {"agent", "angel", "pickable", "zombie"} <= set(room.elements()) <= {*ELEMENTS, "stone"}
+        (agent,) = _cells(room, C.AGENT)
+        assert any(room.rows[r][c] == C.PICKABLE for r, c in _around(*agent))
+        zombies = _cells(room, C.ZOMBIE)
+        assert ZOMBIES[0] <= len(zombies) <= ZOMBIES[1]
+        assert all(abs(r - agent[0]) + abs(c - agent[1]) > 2 for r, c in zombies)
+        for angel in _cells(room, C.ANGEL):  # nothing lets an angel out but a picked door
+            assert {room.rows[r][c] for r, c in _around(*angel)} <= {C.ANGEL, C.STONE, C.PICKABLE}
+
+
+def test_a_room_is_cursed_with_the_probability_asked_for():
+    scales = [t.angel_kill_scale for t in angel_rooms(400, torch.Generator().manual_seed(0), p_curse=0.25)]
+    assert set(scales) == {1.0, CURSE} and 70 <= scales.count(CURSE) <= 130
+    assert {t.angel_kill_scale for t in angel_rooms(20, torch.Generator().manual_seed(0), p_curse=1.0)} == {CURSE}
+
+
+def test_a_cursed_rooms_kill_costs_twice_what_a_blessed_one_pays():
+    # an angel and a zombie boxed in stone, side by side: the angel kills it on the first step
+    rows = ["#####....", "#AZ#.....", "####.....", "....@....", *["........."] * 5]
+    task = Task.from_ascii("\n".join(rows))
+    paid = {}
+    for scale in (1.0, CURSE):
+        env = GridWorldEnv([replace(task, angel_kill_scale=scale)], seed=0)
+        env.reset()
+        noop = torch.nn.functional.one_hot(torch.tensor([C.NOOP]), C.N_ACTIONS)
+        paid[scale] = float(env.step(TensorDict({"action": noop}, batch_size=[1]))["next", "reward"].sum())
+    assert paid == {1.0: 2.0, CURSE: -4.0}
+
+
+def test_the_first_angel_room_of_seed_1_is_this_map():  # the probe's maps stay the same maps
+    assert maps(1, seed=1, twin="blessed")[0].to_ascii() == angel_room(torch.Generator().manual_seed(1), "x").to_ascii()
+    blessed, cursed = maps(20, seed=1, twin="blessed"), maps(20, seed=1, twin="cursed")
+    assert [t.rows for t in blessed] == [t.rows for t in cursed] and len({t.rows for t in blessed}) == 20
+    assert {t.angel_kill_scale for t in blessed} == {1.0} and {t.angel_kill_scale for t in cursed} == {CURSE}
+
+
+def test_experiment_orchard_room_angel_twins_draws_its_slots_in_thirds_and_curses_a_quarter_of_its_angel_rooms():
+    fruit = compose_config("run_dir=unused", "experiment=research/orchard_room_twins_mostly_fruit")
+    angels = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins")
+    pool = TaskPool(**{k: v for k, v in angels.curriculum.items() if k != "_target_"}, seed=0)
+    cursed = poison = 0
+    for _ in range(100):
+        pool.refresh()
+        kinds = [
+            "angel"
+            if any(C.ANGEL in r for r in t.rows)
+            else "room"
+            if any(C.DIGGABLE in r for r in t.rows)
+            else "orchard"
+            for t in pool.tasks
+        ]
+        assert kinds == ["orchard"] * 8 + ["room"] * 6 + ["angel"] * 6
+        assert violations(pool.tasks) == []
+        cursed += sum(t.angel_kill_scale < 0 for t in pool.tasks[14:])
+        poison += sum(t.fruit_scale < 0 for t in pool.tasks[8:14])
+    assert 110 <= cursed <= 190 and 110 <= poison <= 190  # of 600 each: a quarter
+    angels.curriculum.fresh_kind, angels.curriculum.room_curse = fruit.curriculum.fresh_kind, 0.5
+    assert angels == fruit  # nothing else differs
+
+
+def test_the_causal_test_at_each_twins_true_worth_is_plain_simulator_thinking():
+    from obelisk.agent import load_agent
+    from obelisk.episode import evaluate
+    from obelisk.schema import ThinkingConfig
+    from obelisk.tasks import test_task
+
+    probe = GridWorldEnv([test_task()])
+    agent, _ = load_agent(os.path.join(ROOT, "checkpoints/cpu/agent.pt"), probe.observation_spec, probe.action_spec)
+    for twin, scale, worth in (("blessed", 1.0, "2.0"), ("cursed", CURSE, "-4.0")):
+        tasks = maps(4, seed=2, twin=twin)
+        table = causal(agent, tasks, scale, 32, 0)
+        plain = evaluate(agent, {}, ThinkingConfig(mode="simulator"), 32, 0, task=tasks)["trial_reward"][-1]
+        assert list(table) == ["2.0", "0.0", "-4.0"] and table[worth]["reward"] == round(plain, 4)
