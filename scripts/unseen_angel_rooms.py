@@ -21,7 +21,6 @@ final cell), blessed and cursed, under the real random dynamics.
     python scripts/unseen_angel_rooms.py --plans 10 [--envs 200]
 """
 
-import argparse
 import dataclasses
 import json
 import os
@@ -31,14 +30,11 @@ import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from lookalike_transfer import HEADER, real_trial, row  # noqa: E402  simulator, blank, blind and none
-from unseen_orchards import check_map_seed  # noqa: E402
+from unseen_orchards import probe_agent, probe_parser, report  # noqa: E402
 
-from obelisk.agent.checkpoint import load_agent  # noqa: E402
-from obelisk.env import GridWorldEnv  # noqa: E402
 from obelisk.episode import evaluate  # noqa: E402
 from obelisk.schema import ThinkingConfig  # noqa: E402
-from obelisk.tasks import Task, test_task  # noqa: E402
+from obelisk.tasks import Task  # noqa: E402
 from obelisk.tasks import strategies  # noqa: E402
 from obelisk.tasks.angel_rooms import CURSE, angel_rooms  # noqa: E402
 
@@ -88,44 +84,20 @@ def plans(n: int, seed: int, n_envs: int) -> dict[str, dict]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--agent", default="checkpoints/cpu/agent.pt")
-    parser.add_argument("--envs", type=int, default=1000)
-    parser.add_argument("--maps", type=int, default=50)
-    parser.add_argument("--map-seed", type=int, default=1)
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--threads", type=int, default=2)
+    parser = probe_parser(__doc__.splitlines()[0])
     parser.add_argument("--plans", type=int, default=0, help="score scripted plans on this many rooms, and stop")
     args = parser.parse_args()
-    torch.set_num_threads(args.threads)
     if args.plans:
-        print(
-            json.dumps(
-                {
-                    "maps": args.plans,
-                    "map_seed": args.map_seed,
-                    "envs": args.envs,
-                    "plans": plans(args.plans, args.map_seed, args.envs),
-                }
-            )
-        )
+        torch.set_num_threads(args.threads)
+        header = {"maps": args.plans, "map_seed": args.map_seed, "envs": args.envs}
+        print(json.dumps(header | {"plans": plans(args.plans, args.map_seed, args.envs)}))
         return
-    probe = GridWorldEnv([test_task()])
-    agent, manifest = load_agent(args.agent, probe.observation_spec, probe.action_spec)
-    check_map_seed(args.map_seed, manifest, args.agent)
-    rows = {}
-    print(f"{'twin':<9}{HEADER}")
-    for twin in TWINS:
-        rows[twin] = r = real_trial(agent, maps(args.maps, args.map_seed, twin), args.envs, args.seed)
-        print(row(f"{twin:<9}", r))
-    print("\nafter simulator thinking, reward: trials 1 / 2 / 3 / real")
-    for twin, r in rows.items():
-        print(f"{twin:<9}{' / '.join(f'{v:.3f}' for v in r['simulator']['trials'])}")
-    print("\ncausal test: real-trial reward, an angel's kill imagined worth " + " / ".join(map(str, IMAGINED_KILLS)))
-    for twin, scale in TWINS.items():
-        tasks = maps(args.maps, args.map_seed, twin)
-        rows[twin]["causal"] = table = causal(agent, tasks, scale, args.envs, args.seed)
-        print(f"{twin:<9}" + " / ".join(f"{v['reward']:.3f} ({v['se']:.3f})" for v in table.values()))
+    agent = probe_agent(args)
+    twins = {twin: maps(args.maps, args.map_seed, twin) for twin in TWINS}
+    title = "real-trial reward, an angel's kill imagined worth " + " / ".join(map(str, IMAGINED_KILLS))
+    rows = report(
+        agent, twins, lambda twin, tasks: causal(agent, tasks, TWINS[twin], args.envs, args.seed), title, args
+    )
     header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs}
     print(json.dumps(header | rows))
 

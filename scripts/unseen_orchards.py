@@ -85,33 +85,60 @@ def causal(agent, tasks: list[Task], worth: float, n_envs: int, seed: int) -> di
     return out
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def probe_parser(description: str) -> argparse.ArgumentParser:
+    """The options every twin probe takes: the agent, the envs, the maps and their stream, the seed."""
+    parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--agent", default="checkpoints/cpu/agent.pt")
     parser.add_argument("--envs", type=int, default=1000)
     parser.add_argument("--maps", type=int, default=50)
     parser.add_argument("--map-seed", type=int, default=1)
-    parser.add_argument("--kind", choices=KINDS, default="orchard")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--threads", type=int, default=2)
-    args = parser.parse_args()
+    return parser
+
+
+def probe_agent(args: argparse.Namespace):
+    """The agent of ``--agent``, refused where its training pool drew the probe's map stream."""
     torch.set_num_threads(args.threads)
     probe = GridWorldEnv([test_task()])
     agent, manifest = load_agent(args.agent, probe.observation_spec, probe.action_spec)
     check_map_seed(args.map_seed, manifest, args.agent)
-    rows = {}
-    print(f"{'twin':<8}{HEADER}")
-    for twin in TWINS:
-        rows[twin] = r = real_trial(agent, maps(args.maps, args.map_seed, twin, args.kind), args.envs, args.seed)
-        print(row(f"{twin:<8}", r))
+    return agent
+
+
+def report(agent, twins: dict[str, list[Task]], causal_of, title: str, args: argparse.Namespace) -> dict:
+    """Print and return each twin's real-trial table, its trials after simulator thinking, then its causal
+    test (``causal_of(twin, tasks)``, a table whose first column is the causal test's ``title``)."""
+    rows, width = {}, max(map(len, twins)) + 2
+    print(f"{'twin':<{width}}{HEADER}")
+    for twin, tasks in twins.items():
+        rows[twin] = r = real_trial(agent, tasks, args.envs, args.seed)
+        print(row(f"{twin:<{width}}", r))
     print("\nafter simulator thinking, reward: trials 1 / 2 / 3 / real")
     for twin, r in rows.items():
-        print(f"{twin:<8}{' / '.join(f'{v:.3f}' for v in r['simulator']['trials'])}")
-    print("\ncausal test: fruit eaten in the real trial, imagined worth " + " / ".join(map(str, IMAGINED_WORTHS)))
-    for twin, worth in TWINS.items():
-        tasks = maps(args.maps, args.map_seed, twin, args.kind)
-        rows[twin]["causal"] = table = causal(agent, tasks, worth, args.envs, args.seed)
-        print(f"{twin:<8}" + " / ".join(f"{v['eaten']:.3f} ({v['se']:.3f})" for v in table.values()))
+        print(f"{twin:<{width}}{' / '.join(f'{v:.3f}' for v in r['simulator']['trials'])}")
+    print(f"\ncausal test: {title}")
+    for twin, tasks in twins.items():
+        rows[twin]["causal"] = table = causal_of(twin, tasks)
+        print(f"{twin:<{width}}" + " / ".join(_cell(*entry.values()) for entry in table.values()))
+    return rows
+
+
+def _cell(value: float, se: float) -> str:
+    """A causal test's entry (fruit eaten, or a reward) and its standard error."""
+    return f"{value:.3f} ({se:.3f})"
+
+
+def main() -> None:
+    parser = probe_parser(__doc__.splitlines()[0])
+    parser.add_argument("--kind", choices=KINDS, default="orchard")
+    args = parser.parse_args()
+    agent = probe_agent(args)
+    twins = {twin: maps(args.maps, args.map_seed, twin, args.kind) for twin in TWINS}
+    title = "fruit eaten in the real trial, imagined worth " + " / ".join(map(str, IMAGINED_WORTHS))
+    rows = report(
+        agent, twins, lambda twin, tasks: causal(agent, tasks, TWINS[twin], args.envs, args.seed), title, args
+    )
     header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "kind": args.kind, "envs": args.envs}
     print(json.dumps(header | rows))
 
