@@ -30,7 +30,7 @@ import torch
 from obelisk.env import cells as C
 from obelisk.tasks.generate import CORNER_ROOMS
 from obelisk.tasks.orchards import orchard_twins, room_twin
-from obelisk.tasks.rooms import _beside, _pick
+from obelisk.tasks.rooms import beside, pick
 from obelisk.tasks.task import Task
 
 ZOMBIES = (2, 4)  # the fewest and most zombies outside
@@ -48,10 +48,10 @@ def angel_room(generator: torch.Generator, name: str, p_curse: float = 0.0) -> T
     grid = torch.zeros(C.N_CELLS, dtype=torch.uint8)
     grid[wall], grid[interior], grid[door] = C.STONE, C.ANGEL, C.PICKABLE
     outside = ~(wall | interior | door)
-    grid[_pick(outside & _beside(door), 1, generator)] = C.AGENT
-    near = _beside(grid == C.AGENT)
+    grid[pick(outside & beside(door), 1, generator)] = C.AGENT
+    near = beside(grid == C.AGENT)
     n_zombies = ZOMBIES[0] + int(torch.randint(ZOMBIES[1] - ZOMBIES[0] + 1, (1,), generator=generator))
-    grid[_pick(outside & ~(near | _beside(near)) & (grid == C.EMPTY), n_zombies, generator)] = C.ZOMBIE
+    grid[pick(outside & ~(near | beside(near)) & (grid == C.EMPTY), n_zombies, generator)] = C.ZOMBIE
     cursed = bool(torch.rand((), generator=generator) < p_curse)
     rows = tuple(tuple(int(v) for v in row) for row in grid.view(C.SIZE, C.SIZE))
     return Task(rows, name=name, angel_kill_scale=CURSE if cursed else 1.0)

@@ -31,7 +31,7 @@ ROOM_KINDS = ("one_door", "porous", "doorstep", "door_rows")
 KILLERS = {"one_door": (1, 2), "porous": (2, 4), "doorstep": (1, 3), "door_rows": (4, 8)}  # fewest and most
 
 
-def _beside(mask: torch.Tensor) -> torch.Tensor:
+def beside(mask: torch.Tensor) -> torch.Tensor:
     """``[81]`` bool: the cells next to (not diagonal to) a cell of ``mask``."""
     m, out = mask.view(C.SIZE, C.SIZE), torch.zeros(C.SIZE, C.SIZE, dtype=torch.bool)
     out[1:] |= m[:-1]
@@ -41,7 +41,7 @@ def _beside(mask: torch.Tensor) -> torch.Tensor:
     return out.flatten()
 
 
-def _pick(cells: torch.Tensor, k: int, generator: torch.Generator) -> torch.Tensor:
+def pick(cells: torch.Tensor, k: int, generator: torch.Generator) -> torch.Tensor:
     """Up to ``k`` of the ``True`` cells of ``cells``, at random."""
     index = cells.nonzero().squeeze(1)
     return index[torch.randperm(len(index), generator=generator)[:k]]
@@ -65,11 +65,11 @@ def fruit_room(generator: torch.Generator, name: str, kind: str = "one_door") ->
     low, high = KILLERS[kind]
     n_killers = low + int(torch.randint(high - low + 1, (1,), generator=generator))
     if kind == "doorstep":
-        agent = _pick(outside & _beside(door), 1, generator)
+        agent = pick(outside & beside(door), 1, generator)
         grid[agent] = C.AGENT
-        grid[_pick(outside & _beside(grid == C.AGENT), n_killers, generator)] = C.KILLER
+        grid[pick(outside & beside(grid == C.AGENT), n_killers, generator)] = C.KILLER
     else:
-        cells = _pick(outside, 1 + n_killers, generator)
+        cells = pick(outside, 1 + n_killers, generator)
         grid[cells[0]], grid[cells[1:]] = C.AGENT, C.KILLER
     rows = tuple(tuple(int(v) for v in row) for row in grid.view(C.SIZE, C.SIZE))
     return Task(rows, name=name)
@@ -98,13 +98,13 @@ def door_rows(generator: torch.Generator, name: str) -> Task:
     rows = torch.arange(C.SIZE).view(-1, 1).expand(C.SIZE, C.SIZE)
     last_row = C.SIZE - 1 - (bottom + 2 if bottom else 0)
     open_rows = (rows >= top + 2) & (rows <= last_row)
-    agent = _pick(open_rows.flatten(), 1, generator)
+    agent = pick(open_rows.flatten(), 1, generator)
     grid.view(-1)[agent] = C.AGENT
     row, col = divmod(int(agent), C.SIZE)
     cols = rows.t()
     near = ((rows - row).abs() <= 2) & ((cols - col).abs() <= 2) & (grid == C.EMPTY)
     low, high = KILLERS["door_rows"]
-    grid.view(-1)[_pick(near.flatten(), low + _draw(generator, high - low + 1), generator)] = C.KILLER
+    grid.view(-1)[pick(near.flatten(), low + _draw(generator, high - low + 1), generator)] = C.KILLER
     if _draw(generator, 2):
         grid = grid.t()
     return Task(tuple(tuple(int(v) for v in r) for r in grid), name=name)
