@@ -84,7 +84,7 @@ class TaskPool:
             ``porous_rooms`` (the same, each wall cell a door at even odds, more killers),
             ``doorstep_rooms`` (porous rooms, the agent beside a door, its killers beside it),
             ``door_rows`` (``dig_to_trees`` drawn anew: rows of doors and trees, killers ringing the agent),
-            ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds)
+            ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds),
             ``orchard_room_twins`` (half of those, half doorstep rooms so twinned) or
             ``orchard_room_angel_twins`` (thirds: orchards, doorstep rooms, and ``obelisk.tasks.angel_rooms``:
             angels behind pickable doors, zombies outside, a cursed room's angel kills costing).

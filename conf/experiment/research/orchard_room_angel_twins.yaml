@@ -9,7 +9,7 @@
 # Run warm-started from research/orchard_room_twins_mostly_fruit at 3000 (train.init_agent: weights only,
 # a fresh optimiser and pool). Not test-derived: angels, zombies, pickable doors and stone, with no killer,
 # fruit tree or cow, so no benchmark family's combination, and nothing built from a test, benchmark or
-# probe map (tests/test_research_recipes.py).
+# probe map (tests/test_angel_rooms.py).
 # Checkpoint rule, fixed before the run: the last episode's weights (1500), under the rule of
 # docs/results.md's section "Angel rooms, a kill behind a door".
 #   python run.py experiment=research/orchard_room_angel_twins stage=train_agent \
