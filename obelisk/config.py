@@ -79,6 +79,7 @@ ABOVE_ZERO = (
     "worldmodel.predictor.lr",
     "worldmodel.predictor.grad_clip",
 )
+BELOW_ZERO = ("curriculum.room_curse_scale",)  # a cursed kill costs
 RANGES = {
     "env.dynamics.zombie_chase_p": (0, 1),
     "curriculum.replace_fraction": (0, 1),
@@ -223,6 +224,7 @@ def validate(cfg: DictConfig) -> None:
         (AT_LEAST_ONE, ">= 1", lambda v: v >= 1),
         (AT_LEAST_ZERO, ">= 0", lambda v: v >= 0),
         (ABOVE_ZERO, "> 0", lambda v: v > 0),
+        (BELOW_ZERO, "< 0", lambda v: v < 0),
     ):
         for key in keys:
             if not ok(OmegaConf.select(cfg, key)):

@@ -25,13 +25,12 @@ from dataclasses import replace as with_fields
 
 import torch
 
-from obelisk.choices import BASELINES, FRESH_KINDS, ROOM_FRESH_KINDS
+from obelisk.choices import BASELINES
 from obelisk.tasks.families.suite import withheld_combinations
 from obelisk.env.gridworld import check_not_withheld
-from obelisk.tasks.angel_rooms import orchard_room_angel_twins
+from obelisk.tasks.angel_rooms import CURSE
+from obelisk.tasks.fresh import FreshDraw
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
-from obelisk.tasks.orchards import orchard_room_twins, orchard_twins
-from obelisk.tasks.rooms import fruit_rooms
 from obelisk.tasks import library
 from obelisk.tasks.task import Task, tasks_from_state, tasks_state
 
@@ -79,7 +78,8 @@ class TaskPool:
         fresh_tasks: the last ``fresh_tasks`` slots hold new tasks (``fresh_kind``) every training
             episode (``refresh``), from pre-training on, and no generation event replaces them; 0: none (the paper).
         fresh_rooms: the probability that a fresh random task has rooms (stone walls, a diggable door).
-        fresh_kind: what the fresh slots draw: ``random`` (the generator's tasks), ``fruit_rooms``
+        fresh_kind: what the fresh slots draw (``obelisk.tasks.fresh``): ``random`` (the generator's tasks),
+            ``fruit_rooms``
             (``obelisk.tasks.rooms``: fruit trees behind a diggable door, killers outside),
             ``porous_rooms`` (the same, each wall cell a door at even odds, more killers),
             ``doorstep_rooms`` (porous rooms, the agent beside a door, its killers beside it),
@@ -91,6 +91,8 @@ class TaskPool:
         room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins``,
             ``orchard_room_angel_twins``).
         room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins``).
+        room_curse_scale: a cursed angel room's ``Task.angel_kill_scale``, below 0 (default -2: its kills
+            cost twice what they pay elsewhere).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
@@ -114,6 +116,7 @@ class TaskPool:
         fresh_kind: str = "random",
         room_poison: float = 0.5,
         room_curse: float = 0.5,
+        room_curse_scale: float = CURSE,
         seed: int = 0,
     ):
         if baseline not in BASELINES:
@@ -125,18 +128,11 @@ class TaskPool:
             )
         if not 0 <= keep_starting <= n_tasks:
             raise ValueError(f"curriculum.keep_starting={keep_starting} must be between 0 and n_tasks={n_tasks}")
-        if fresh_kind not in FRESH_KINDS:
-            raise ValueError(f"curriculum.fresh_kind={fresh_kind!r} is unknown; choose from {', '.join(FRESH_KINDS)}")
-        if (
-            not 0 <= fresh_tasks <= n_tasks - keep_starting
-            or not 0 <= fresh_rooms <= 1
-            or not 0 <= room_poison <= 1
-            or not 0 <= room_curse <= 1
-        ):
+        self.fresh = FreshDraw(fresh_kind, float(fresh_rooms), float(room_poison), float(room_curse), room_curse_scale)
+        if not 0 <= fresh_tasks <= n_tasks - keep_starting:
             raise ValueError(
                 f"curriculum.fresh_tasks={fresh_tasks} must be between 0 and n_tasks - keep_starting="
-                f"{n_tasks - keep_starting}, and curriculum.fresh_rooms={fresh_rooms} and "
-                f"curriculum.room_poison={room_poison} and curriculum.room_curse={room_curse} between 0 and 1"
+                f"{n_tasks - keep_starting}"
             )
         if not 0 <= warmup_episodes <= pretrain_episodes or (warmup_episodes and not warmup_tasks):
             raise ValueError(
@@ -149,8 +145,7 @@ class TaskPool:
         self.withheld = tuple(str(name) for name in (withheld or ()))  # hydra gives a ListConfig
         self.guarded = withheld_combinations(self.withheld)  # and every benchmark family's
         self.random_flip = bool(random_flip)  # mirror each training env's task with p 0.5 per episode
-        self.fresh_tasks, self.fresh_rooms, self.fresh_kind = int(fresh_tasks), float(fresh_rooms), fresh_kind
-        self.room_poison, self.room_curse = float(room_poison), float(room_curse)
+        self.fresh_tasks = int(fresh_tasks)
         self.rng = torch.Generator().manual_seed(int(seed))
         self.tasks: list[Task] = []
         self.set_tasks(tile(library.starting_tasks(starting_tasks), n_tasks))
@@ -191,8 +186,7 @@ class TaskPool:
         return since >= 0 and since % self.generate_every == 0
 
     def refresh(self) -> None:
-        """Redraw the last ``fresh_tasks`` slots: random tasks (rooms with p ``fresh_rooms``), fruit
-        rooms of a kind (``ROOM_FRESH_KINDS``) or orchard twins (``fresh_kind``).
+        """Redraw the last ``fresh_tasks`` slots with tasks of ``fresh_kind`` (``self.fresh``).
 
         The trainer calls it before every training episode after the warm-up, so that those
         slots never show the same map twice and no skill learnt there can be a habit of one map.
@@ -204,16 +198,7 @@ class TaskPool:
         """
         if not self.fresh_tasks:
             return
-        if self.fresh_kind in ROOM_FRESH_KINDS:
-            tasks = fruit_rooms(self.fresh_tasks, self.rng, kind=ROOM_FRESH_KINDS[self.fresh_kind])
-        elif self.fresh_kind == "orchard_twins":
-            tasks = orchard_twins(self.fresh_tasks, self.rng)
-        elif self.fresh_kind == "orchard_room_twins":
-            tasks = orchard_room_twins(self.fresh_tasks, self.rng, self.room_poison)
-        elif self.fresh_kind == "orchard_room_angel_twins":
-            tasks = orchard_room_angel_twins(self.fresh_tasks, self.rng, self.room_poison, self.room_curse)
-        else:
-            tasks = random_tasks(self.fresh_tasks, self.rng, withheld=self.guarded, p_rooms=self.fresh_rooms)
+        tasks = self.fresh(self.fresh_tasks, self.rng, self.guarded)
         check_not_withheld(tasks, self.guarded)
         start = self.n_tasks - self.fresh_tasks
         for i, task in enumerate(tasks):

@@ -94,6 +94,7 @@ class CurriculumConfig:
     fresh_kind: str = "random"  # what the fresh slots draw (choices.FRESH_KINDS)
     room_poison: float = 0.5  # the probability that a room twin's fruit is a poison (orchard_room_twins)
     room_curse: float = 0.5  # the probability that an angel room is cursed (orchard_room_angel_twins)
+    room_curse_scale: float = -2.0  # a cursed angel room's angel_kill_scale, below 0 (tasks.angel_rooms.CURSE)
 
 
 @dataclass

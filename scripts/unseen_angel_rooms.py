@@ -38,7 +38,7 @@ from obelisk.tasks import Task  # noqa: E402
 from obelisk.tasks import strategies  # noqa: E402
 from obelisk.tasks.angel_rooms import CURSE, angel_rooms  # noqa: E402
 
-TWINS = {"blessed": 1.0, "cursed": CURSE}  # angel_kill_scale
+TWINS = {"blessed": 1.0, "cursed": CURSE}  # angel_kill_scale; --curse sets the cursed one
 IMAGINED_KILLS = (2.0, 0.0, -4.0)  # an angel's kill inside the imagination, in the causal test (Table 2's)
 
 
@@ -86,10 +86,14 @@ def plans(n: int, seed: int, n_envs: int) -> dict[str, dict]:
 def main() -> None:
     parser = probe_parser(__doc__.splitlines()[0])
     parser.add_argument("--plans", type=int, default=0, help="score scripted plans on this many rooms, and stop")
+    parser.add_argument("--curse", type=float, default=CURSE, help="the cursed twin's angel_kill_scale (< 0)")
     args = parser.parse_args()
+    if not args.curse < 0:
+        parser.error(f"--curse={args.curse} must be below 0: a cursed kill costs")
+    TWINS["cursed"] = args.curse
     if args.plans:
         torch.set_num_threads(args.threads)
-        header = {"maps": args.plans, "map_seed": args.map_seed, "envs": args.envs}
+        header = {"maps": args.plans, "map_seed": args.map_seed, "envs": args.envs, "curse": args.curse}
         print(json.dumps(header | {"plans": plans(args.plans, args.map_seed, args.envs)}))
         return
     agent = probe_agent(args)
@@ -98,7 +102,7 @@ def main() -> None:
     rows = report(
         agent, twins, lambda twin, tasks: causal(agent, tasks, TWINS[twin], args.envs, args.seed), title, args
     )
-    header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs}
+    header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs, "curse": args.curse}
     print(json.dumps(header | rows))
 
 

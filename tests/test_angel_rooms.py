@@ -57,17 +57,17 @@ def test_a_room_is_cursed_with_the_probability_asked_for():
     assert {t.angel_kill_scale for t in angel_rooms(20, torch.Generator().manual_seed(0), p_curse=1.0)} == {CURSE}
 
 
-def test_a_cursed_rooms_kill_costs_twice_what_a_blessed_one_pays():
+def test_a_cursed_rooms_kill_costs_its_curse_times_what_a_blessed_one_pays():
     # an angel and a zombie boxed in stone, side by side: the angel kills it on the first step
     rows = ["#####....", "#AZ#.....", "####.....", "....@....", *["........."] * 5]
     task = Task.from_ascii("\n".join(rows))
     paid = {}
-    for scale in (1.0, CURSE):
+    for scale in (1.0, CURSE, -4.0):
         env = GridWorldEnv([replace(task, angel_kill_scale=scale)], seed=0)
         env.reset()
         noop = torch.nn.functional.one_hot(torch.tensor([C.NOOP]), C.N_ACTIONS)
         paid[scale] = float(env.step(TensorDict({"action": noop}, batch_size=[1]))["next", "reward"].sum())
-    assert paid == {1.0: 2.0, CURSE: -4.0}
+    assert paid == {1.0: 2.0, CURSE: -4.0, -4.0: -8.0}
 
 
 def test_the_first_angel_room_of_seed_1_is_this_map():  # the probe's maps stay the same maps
@@ -114,3 +114,16 @@ def test_the_causal_test_at_each_twins_true_worth_is_plain_simulator_thinking():
         table = causal(agent, tasks, scale, 32, 0)
         plain = evaluate(agent, {}, ThinkingConfig(mode="simulator"), 32, 0, task=tasks)["trial_reward"][-1]
         assert list(table) == ["2.0", "0.0", "-4.0"] and table[worth]["reward"] == round(plain, 4)
+
+
+def test_experiment_strong_curse_curses_half_its_angel_rooms_at_four_times_the_pay():
+    angels = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins")
+    strong = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins_strong_curse")
+    pool = TaskPool(**{k: v for k, v in strong.curriculum.items() if k != "_target_"}, seed=0)
+    scales = []
+    for _ in range(50):
+        pool.refresh()
+        scales += [t.angel_kill_scale for t in pool.tasks[14:]]
+    assert set(scales) == {1.0, -4.0} and 110 <= scales.count(-4.0) <= 190  # of 300: a half
+    strong.curriculum.room_curse, strong.curriculum.room_curse_scale = 0.25, CURSE
+    assert strong == angels  # nothing else differs

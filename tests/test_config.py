@@ -90,6 +90,7 @@ BAD = [  # (overrides, what the one-line message must say)
     (["curriculum.keep_starting=-1"], "curriculum.keep_starting=-1 must be >= 0"),
     (["curriculum.fresh_tasks=-1"], "curriculum.fresh_tasks=-1 must be >= 0"),
     (["curriculum.fresh_rooms=2"], "curriculum.fresh_rooms=2"),
+    (["curriculum.room_curse_scale=2"], "curriculum.room_curse_scale=2.0 must be < 0"),
     (["train.episodes=0"], "train.episodes=0 must be >= 1"),
     (["eval.n_envs=-5"], "eval.n_envs=-5 must be >= 1"),
     (["logger.backend=kafka"], "logger.backend='kafka' is unknown; choose one of wandb, csv, tensorboard, none"),

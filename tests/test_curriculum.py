@@ -322,10 +322,31 @@ def test_fresh_tasks_resume_where_they_left_off():
     assert [t.rows for t in resumed.tasks[2:]] == expected and resumed.tasks[3].name == "fresh3"
 
 
-@pytest.mark.parametrize("settings", [dict(fresh_tasks=3, keep_starting=2), dict(fresh_tasks=1, fresh_rooms=1.5)])
-def test_fresh_tasks_out_of_range_are_refused(settings):
-    with pytest.raises(ValueError, match="curriculum.fresh_tasks"):
+@pytest.mark.parametrize(
+    "settings, key",
+    [
+        (dict(fresh_tasks=3, keep_starting=2), "fresh_tasks=3"),
+        (dict(fresh_tasks=1, fresh_rooms=1.5), "fresh_rooms=1.5"),
+    ],
+)
+def test_fresh_tasks_out_of_range_are_refused(settings, key):
+    with pytest.raises(ValueError, match=f"^curriculum.{key} must be between"):
         TaskPool(n_tasks=4, replicas=1, **settings)
+
+
+def test_every_fresh_kind_draws_by_the_table_and_a_curse_that_pays_is_refused():
+    from obelisk.choices import FRESH_KINDS
+    from obelisk.tasks.fresh import DRAWS
+
+    assert tuple(DRAWS) == FRESH_KINDS
+    for kind in FRESH_KINDS:
+        pool = TaskPool(n_tasks=5, replicas=1, fresh_tasks=3, fresh_kind=kind, seed=1)
+        pool.refresh()
+        assert [t.name for t in pool.tasks[2:]] == ["fresh0", "fresh1", "fresh2"]
+    with pytest.raises(ValueError, match=r"^curriculum.room_curse_scale=0.5 must be below 0"):
+        TaskPool(n_tasks=4, replicas=1, room_curse_scale=0.5)
+    with pytest.raises(ValueError, match=r"^curriculum.room_curse=1.5 must be between 0 and 1$"):
+        TaskPool(n_tasks=4, replicas=1, room_curse=1.5)
 
 
 def test_fresh_fruit_rooms_are_rooms_of_trees_behind_a_door_with_killers_outside():

@@ -30,3 +30,4 @@ fresh_kind: random     # the generator's random tasks, fruit_rooms (trees behind
 fresh_rooms: 0.5       # the probability that a fresh random task has rooms
 room_poison: 0.5       # the probability that a room twin's fruit is a poison (orchard_room_twins)
 room_curse: 0.5        # the probability that an angel room's angel kills cost (orchard_room_angel_twins)
+room_curse_scale: -2.0 # a cursed angel room's angel_kill_scale, below 0: -2, each kill costs twice what it pays elsewhere

@@ -6,9 +6,10 @@ that ask the same question on layouts of their own: one of the curriculum genera
 (``obelisk.tasks.generate.CORNER_ROOMS``), its interior full of angels, its door and, at even odds, each
 further wall cell pickable (the agent opens it by walking into it), the agent on a cell beside a door,
 and two to four zombies on open cells at least two steps from it. In a cursed room a zombie killed by
-an angel costs twice what it pays elsewhere (``Task.angel_kill_scale=-2``, as the open maps of
-``obelisk.tasks.development.CURSED_TWINS``), which nothing on the map shows: freeing the angels then
-costs more than it saves, and only an imagined trial that frees them tells the two apart.
+an angel costs what it pays elsewhere times the curse's size (``Task.angel_kill_scale=CURSE``, -2, or
+``curriculum.room_curse_scale``; as the open maps of ``obelisk.tasks.development.CURSED_TWINS``),
+which nothing on the map shows: freeing the angels then costs more than it saves, and only an
+imagined trial that frees them tells the two apart.
 
 There is no killer, fruit tree, cow or diggable cell, so no benchmark family's withheld combination
 (zombie + angel + killer among them) and no benchmark map. ``orchard_room_angel_twins`` fills a third
@@ -37,9 +38,9 @@ ZOMBIES = (2, 4)  # the fewest and most zombies outside
 CURSE = -2.0  # a cursed room's angel_kill_scale
 
 
-def angel_room(generator: torch.Generator, name: str, p_curse: float = 0.0) -> Task:
+def angel_room(generator: torch.Generator, name: str, p_curse: float = 0.0, curse: float = CURSE) -> Task:
     """One map: a corner room of angels behind pickable doors, the agent beside a door, 2-4 zombies at
-    least two steps away; cursed (``angel_kill_scale=CURSE``) with probability ``p_curse``."""
+    least two steps away; cursed (``angel_kill_scale=curse``) with probability ``p_curse``."""
     corner = int(torch.randint(CORNER_ROOMS.shape[0], (1,), generator=generator))
     shape = int(torch.randint(CORNER_ROOMS.shape[1], (1,), generator=generator))
     wall, interior, door = CORNER_ROOMS[corner, shape]
@@ -54,7 +55,7 @@ def angel_room(generator: torch.Generator, name: str, p_curse: float = 0.0) -> T
     grid[pick(outside & ~(near | beside(near)) & (grid == C.EMPTY), n_zombies, generator)] = C.ZOMBIE
     cursed = bool(torch.rand((), generator=generator) < p_curse)
     rows = tuple(tuple(int(v) for v in row) for row in grid.view(C.SIZE, C.SIZE))
-    return Task(rows, name=name, angel_kill_scale=CURSE if cursed else 1.0)
+    return Task(rows, name=name, angel_kill_scale=curse if cursed else 1.0)
 
 
 def angel_rooms(n: int, generator: torch.Generator, p_curse: float = 0.0, prefix: str = "angels") -> list[Task]:
@@ -63,11 +64,12 @@ def angel_rooms(n: int, generator: torch.Generator, p_curse: float = 0.0, prefix
 
 
 def orchard_room_angel_twins(
-    n: int, generator: torch.Generator, room_poison: float = 0.5, room_curse: float = 0.5
+    n: int, generator: torch.Generator, room_poison: float = 0.5, room_curse: float = 0.5, curse: float = CURSE
 ) -> list[Task]:
     """``n`` drawn twins in thirds: open orchards (fruit or poison at even odds), doorstep fruit rooms
-    (a poison with probability ``room_poison``), then angel rooms (cursed with probability ``room_curse``)."""
+    (a poison with probability ``room_poison``), then angel rooms (cursed, ``angel_kill_scale=curse``,
+    with probability ``room_curse``)."""
     third = n // 3
     orchards = orchard_twins(n - 2 * third, generator)
     rooms = [room_twin(generator, f"room{i}", p_poison=room_poison) for i in range(len(orchards), n - third)]
-    return orchards + rooms + [angel_room(generator, f"angels{i}", room_curse) for i in range(n - third, n)]
+    return orchards + rooms + [angel_room(generator, f"angels{i}", room_curse, curse) for i in range(n - third, n)]
