@@ -2,23 +2,24 @@
 
 Each map is an angel room of ``obelisk.tasks.angel_rooms`` (angels walled in a corner behind pickable
 doors, the agent at a door, two to four zombies outside), drawn from ``--map-seed``, not a training
-pool's stream. All are played twice: blessed (a zombie killed by an angel pays 2) and cursed (it costs 4,
-``Task.angel_kill_scale=-2``), the same observations either way, so only an imagined trial that frees
-the angels tells them apart. An agent that uses what it imagined frees them less often when cursed, so it
-scores more on the cursed twin after simulator thinking than after blank, blind or no thinking, and no
-less on the blessed one. For each twin it prints the real-trial reward under each condition with the
-thinking and strict values (``scripts/unseen_orchards.py``'s columns), each trial's reward after
-simulator thinking, then the causal test, then one JSON line. The causal test is Table 2's on these
-maps: simulator thinking with an angel's kill worth 2, 0 and -4 inside the imagination alone, on both
-twins, and the real trial's reward. An agent that frees the angels by what it imagined scores most on
-the blessed twin at 2 and least at -4, and the other way round on the cursed twin.
+pool's stream. All are played twice: blessed (a zombie killed by an angel pays 2) and cursed (it costs
+4, ``Task.angel_kill_scale=-2``; ``--curse`` sets another scale), the same observations either way, so
+only an imagined trial that frees the angels tells them apart. An agent that uses what it imagined frees
+them less often when cursed, so it scores more on the cursed twin after simulator thinking than after
+blank, blind or no thinking, and no less on the blessed one. For each twin it prints the real-trial
+reward under each condition with the thinking and strict values (``scripts/unseen_orchards.py``'s
+columns), each trial's reward after simulator thinking, then the causal test, then one JSON line. The
+causal test is Table 2's on these maps: simulator thinking with an angel's kill worth 2, 0 and -4 inside
+the imagination alone, on both twins, and the real trial's reward. An agent that frees the angels by
+what it imagined scores most on the blessed twin at 2 and least at -4, and the other way round on the
+cursed twin.
 
 ``--plans N`` asks first whether the rooms pose that question: on the first N rooms, the best scripted
 plan of staying and of freeing the angels (``obelisk.tasks.strategies``: pick the door, walk to the best
 final cell), blessed and cursed, under the real random dynamics.
 
-    python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1]
-    python scripts/unseen_angel_rooms.py --plans 10 [--envs 200]
+    python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] [--curse -4]
+    python scripts/unseen_angel_rooms.py --plans 10 [--envs 200] [--curse -4]
 """
 
 import dataclasses
