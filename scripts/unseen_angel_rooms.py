@@ -16,9 +16,12 @@ cursed twin.
 
 ``--plans N`` asks first whether the rooms pose that question: on the first N rooms, the best scripted
 plan of staying and of freeing the angels (``obelisk.tasks.strategies``: pick the door, walk to the best
-final cell), blessed and cursed, under the real random dynamics.
+final cell), blessed and cursed, under the real random dynamics. ``--opened`` plays the same rooms with
+their doors taken away, the angels free from the first step: an agent's reward there after no thinking,
+against the rooms as drawn, is what freeing the angels at once would be worth to it.
 
-    python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] [--curse -4]
+    python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] \
+        [--curse -4] [--opened]
     python scripts/unseen_angel_rooms.py --plans 10 [--envs 200] [--curse -4]
 """
 
@@ -33,6 +36,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from unseen_orchards import probe_agent, probe_parser, report  # noqa: E402
 
+from obelisk.env import cells as C  # noqa: E402
 from obelisk.episode import evaluate  # noqa: E402
 from obelisk.schema import ThinkingConfig  # noqa: E402
 from obelisk.tasks import Task  # noqa: E402
@@ -43,10 +47,18 @@ TWINS = {"blessed": 1.0, "cursed": CURSE}  # angel_kill_scale; --curse sets the 
 IMAGINED_KILLS = (2.0, 0.0, -4.0)  # an angel's kill inside the imagination, in the causal test (Table 2's)
 
 
-def maps(n: int, seed: int, twin: str) -> list[Task]:
-    """``n`` drawn angel rooms (deterministic given ``seed``), all as the ``twin`` (blessed or cursed)."""
+def maps(n: int, seed: int, twin: str, opened: bool = False) -> list[Task]:
+    """``n`` drawn angel rooms (deterministic given ``seed``), all as the ``twin`` (blessed or cursed);
+    ``opened``: their doors taken away, so the angels are free from the first step."""
     drawn = angel_rooms(n, torch.Generator().manual_seed(seed))
+    if opened:
+        drawn = [dataclasses.replace(t, rows=without_doors(t.rows)) for t in drawn]
     return [dataclasses.replace(t, angel_kill_scale=TWINS[twin], name=f"{t.name}/{twin}") for t in drawn]
+
+
+def without_doors(rows: tuple[tuple[int, ...], ...]) -> tuple[tuple[int, ...], ...]:
+    """``rows`` with every pickable cell (an angel room's doors) empty."""
+    return tuple(tuple(C.EMPTY if v == C.PICKABLE else v for v in row) for row in rows)
 
 
 def causal(agent, tasks: list[Task], scale: float, n_envs: int, seed: int) -> dict[str, dict]:
@@ -88,6 +100,7 @@ def main() -> None:
     parser = probe_parser(__doc__.splitlines()[0])
     parser.add_argument("--plans", type=int, default=0, help="score scripted plans on this many rooms, and stop")
     parser.add_argument("--curse", type=float, default=CURSE, help="the cursed twin's angel_kill_scale (< 0)")
+    parser.add_argument("--opened", action="store_true", help="play the rooms with their doors taken away")
     args = parser.parse_args()
     if not args.curse < 0:
         parser.error(f"--curse={args.curse} must be below 0: a cursed kill costs")
@@ -98,12 +111,13 @@ def main() -> None:
         print(json.dumps(header | {"plans": plans(args.plans, args.map_seed, args.envs)}))
         return
     agent = probe_agent(args)
-    twins = {twin: maps(args.maps, args.map_seed, twin) for twin in TWINS}
+    twins = {twin: maps(args.maps, args.map_seed, twin, args.opened) for twin in TWINS}
     title = "real-trial reward, an angel's kill imagined worth " + " / ".join(map(str, IMAGINED_KILLS))
     rows = report(
         agent, twins, lambda twin, tasks: causal(agent, tasks, TWINS[twin], args.envs, args.seed), title, args
     )
-    header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs, "curse": args.curse}
+    header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs}
+    header |= {"curse": args.curse, "opened": args.opened}
     print(json.dumps(header | rows))
 
 

@@ -77,6 +77,14 @@ def test_the_first_angel_room_of_seed_1_is_this_map():  # the probe's maps stay 
     assert {t.angel_kill_scale for t in blessed} == {1.0} and {t.angel_kill_scale for t in cursed} == {CURSE}
 
 
+def test_opened_rooms_are_the_same_rooms_with_their_doors_empty():
+    drawn, opened = maps(10, seed=1, twin="cursed"), maps(10, seed=1, twin="cursed", opened=True)
+    for room, free in zip(drawn, opened):
+        assert free.angel_kill_scale == room.angel_kill_scale == CURSE and C.PICKABLE not in sum(free.rows, ())
+        changed = {(r, c) for r in range(C.SIZE) for c in range(C.SIZE) if room.rows[r][c] != free.rows[r][c]}
+        assert changed == set(_cells(room, C.PICKABLE)) and all(free.rows[r][c] == C.EMPTY for r, c in changed)
+
+
 def test_experiment_orchard_room_angel_twins_draws_its_slots_in_thirds_and_curses_a_quarter_of_its_angel_rooms():
     fruit = compose_config("run_dir=unused", "experiment=research/orchard_room_twins_mostly_fruit")
     angels = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins")
@@ -114,6 +122,17 @@ def test_the_causal_test_at_each_twins_true_worth_is_plain_simulator_thinking():
         table = causal(agent, tasks, scale, 32, 0)
         plain = evaluate(agent, {}, ThinkingConfig(mode="simulator"), 32, 0, task=tasks)["trial_reward"][-1]
         assert list(table) == ["2.0", "0.0", "-4.0"] and table[worth]["reward"] == round(plain, 4)
+
+
+def test_experiment_blessed_curses_no_angel_room_and_differs_from_its_parent_in_that_alone():
+    angels = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins")
+    blessed = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins_blessed")
+    pool = TaskPool(**{k: v for k, v in blessed.curriculum.items() if k != "_target_"}, seed=0)
+    for _ in range(30):
+        pool.refresh()
+        assert [t.angel_kill_scale for t in pool.tasks[14:]] == [1.0] * 6
+    blessed.curriculum.room_curse = 0.25
+    assert blessed == angels
 
 
 def test_experiment_strong_curse_curses_half_its_angel_rooms_at_four_times_the_pay():

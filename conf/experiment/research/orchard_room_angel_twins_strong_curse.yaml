@@ -6,12 +6,13 @@
 # against -20.0 for staying and was the worse plan in 5 of 10 rooms; at -4 it scores -25.8 and is the
 # worse plan in 9 of 10, while a blessed freeing scores -10.8 (python scripts/unseen_angel_rooms.py
 # --plans 10 --envs 200 --curse -4). So reading the imagined kill is worth about 6 on a cursed room.
-# Run warm-started from research/orchard_room_angel_twins at 3000 (train.init_agent: weights only, a
-# fresh optimiser and pool). Not test-derived, as its parent (tests/test_angel_rooms.py).
+# Run warm-started from research/orchard_room_angel_twins_blessed, which teaches the freeing first
+# (train.init_agent: weights only, a fresh optimiser and pool). Not test-derived, as its parent
+# (tests/test_angel_rooms.py).
 # Checkpoint rule, fixed before the run: the last episode's weights (1500), under the rule of
 # docs/results.md's section "Angel rooms under a strong curse".
 #   python run.py experiment=research/orchard_room_angel_twins_strong_curse stage=train_agent \
-#       train.init_agent=<orchard_room_angel_twins run at 3000>/agent_training.pt
+#       train.init_agent=<orchard_room_angel_twins_blessed run>/agent_training.pt
 defaults:
   - /experiment/research/orchard_room_angel_twins
 curriculum:
