@@ -32,7 +32,7 @@ class FreshDraw:
 
     Args:
         kind: what the slots draw (``obelisk.choices.FRESH_KINDS``).
-        rooms: the probability that a random task has rooms (``random``).
+        fresh_rooms: the probability that a random task has rooms (``random``).
         room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins``,
             ``orchard_room_angel_twins``).
         room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins``).
@@ -40,7 +40,7 @@ class FreshDraw:
     """
 
     kind: str = "random"
-    rooms: float = 0.5
+    fresh_rooms: float = 0.5
     room_poison: float = 0.5
     room_curse: float = 0.5
     room_curse_scale: float = CURSE
@@ -48,10 +48,9 @@ class FreshDraw:
     def __post_init__(self) -> None:
         if self.kind not in FRESH_KINDS:
             raise ValueError(f"curriculum.fresh_kind={self.kind!r} is unknown; choose from {', '.join(FRESH_KINDS)}")
-        for key in ("rooms", "room_poison", "room_curse"):
+        for key in ("fresh_rooms", "room_poison", "room_curse"):
             if not 0 <= getattr(self, key) <= 1:
-                name = "fresh_rooms" if key == "rooms" else key
-                raise ValueError(f"curriculum.{name}={getattr(self, key)} must be between 0 and 1")
+                raise ValueError(f"curriculum.{key}={getattr(self, key)} must be between 0 and 1")
         if not self.room_curse_scale < 0:
             scale = self.room_curse_scale
             raise ValueError(f"curriculum.room_curse_scale={scale} must be below 0: a cursed kill costs")
@@ -69,7 +68,9 @@ def _rooms(kind: str) -> Draw:
 
 
 DRAWS: dict[str, Draw] = {
-    "random": lambda draw, n, generator, guarded: random_tasks(n, generator, withheld=guarded, p_rooms=draw.rooms),
+    "random": lambda draw, n, generator, guarded: random_tasks(
+        n, generator, withheld=guarded, p_rooms=draw.fresh_rooms
+    ),
     **{name: _rooms(kind) for name, kind in ROOM_FRESH_KINDS.items()},
     "orchard_twins": lambda draw, n, generator, guarded: orchard_twins(n, generator),
     "orchard_room_twins": lambda draw, n, generator, guarded: orchard_room_twins(n, generator, draw.room_poison),
