@@ -21,14 +21,22 @@ GRADIENTS = ("rollout", "recompute")  # how the loss gets the LSTM's graph (conf
 BASELINES = ("first_trial", "blank")  # a task's score: last trial minus this (obelisk.curriculum)
 # What the curriculum's fresh slots draw: the generator's random tasks, fruit rooms of a kind
 # (obelisk.tasks.rooms), open fruit maps each fruit or poison at even odds, or half of those and half
-# doorstep rooms so twinned (obelisk.tasks.orchards)
+# doorstep rooms so twinned (obelisk.tasks.orchards), or thirds of orchards, doorstep rooms and angel rooms
+# (obelisk.tasks.angel_rooms), behind pickable doors or with their doors taken away
 ROOM_FRESH_KINDS = {
     "fruit_rooms": "one_door",
     "porous_rooms": "porous",
     "doorstep_rooms": "doorstep",
     "door_rows": "door_rows",
 }
-FRESH_KINDS = ("random", *ROOM_FRESH_KINDS, "orchard_twins", "orchard_room_twins", "orchard_room_angel_twins")
+FRESH_KINDS = (
+    "random",
+    *ROOM_FRESH_KINDS,
+    "orchard_twins",
+    "orchard_room_twins",
+    "orchard_room_angel_twins",
+    "orchard_room_open_angel_twins",
+)
 ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or the most likely
 BINARISATIONS = ("threshold", "sample", "counts", "moves")  # D's output to bits (worldmodel.binarise)
 OBS_LOSSES = ("mse", "bce")  # the autoencoder's loss on the bits (worldmodel.train)

@@ -85,12 +85,14 @@ class TaskPool:
             ``doorstep_rooms`` (porous rooms, the agent beside a door, its killers beside it),
             ``door_rows`` (``dig_to_trees`` drawn anew: rows of doors and trees, killers ringing the agent),
             ``orchard_twins`` (``obelisk.tasks.orchards``: open fruit maps, each fruit or poison at even odds),
-            ``orchard_room_twins`` (half of those, half doorstep rooms so twinned) or
+            ``orchard_room_twins`` (half of those, half doorstep rooms so twinned),
             ``orchard_room_angel_twins`` (thirds: orchards, doorstep rooms, and ``obelisk.tasks.angel_rooms``:
-            angels behind pickable doors, zombies outside, a cursed room's angel kills costing).
+            angels behind pickable doors, zombies outside, a cursed room's angel kills costing) or
+            ``orchard_room_open_angel_twins`` (the same, the angel rooms' doors taken away).
         room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins``,
             ``orchard_room_angel_twins``).
-        room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins``).
+        room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins`` and its
+            open kind).
         room_curse_scale: a cursed angel room's ``Task.angel_kill_scale``, below 0 (default -2: its kills
             cost twice what they pay elsewhere).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).

@@ -36,12 +36,11 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from unseen_orchards import probe_agent, probe_parser, report  # noqa: E402
 
-from obelisk.env import cells as C  # noqa: E402
 from obelisk.episode import evaluate  # noqa: E402
 from obelisk.schema import ThinkingConfig  # noqa: E402
 from obelisk.tasks import Task  # noqa: E402
 from obelisk.tasks import strategies  # noqa: E402
-from obelisk.tasks.angel_rooms import CURSE, angel_rooms  # noqa: E402
+from obelisk.tasks.angel_rooms import CURSE, angel_rooms, without_doors  # noqa: E402
 
 TWINS = {"blessed": 1.0, "cursed": CURSE}  # angel_kill_scale; --curse sets the cursed one
 IMAGINED_KILLS = (2.0, 0.0, -4.0)  # an angel's kill inside the imagination, in the causal test (Table 2's)
@@ -54,11 +53,6 @@ def maps(n: int, seed: int, twin: str, opened: bool = False) -> list[Task]:
     if opened:
         drawn = [dataclasses.replace(t, rows=without_doors(t.rows)) for t in drawn]
     return [dataclasses.replace(t, angel_kill_scale=TWINS[twin], name=f"{t.name}/{twin}") for t in drawn]
-
-
-def without_doors(rows: tuple[tuple[int, ...], ...]) -> tuple[tuple[int, ...], ...]:
-    """``rows`` with every pickable cell (an angel room's doors) empty."""
-    return tuple(tuple(C.EMPTY if v == C.PICKABLE else v for v in row) for row in rows)
 
 
 def causal(agent, tasks: list[Task], scale: float, n_envs: int, seed: int) -> dict[str, dict]:

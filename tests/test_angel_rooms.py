@@ -12,7 +12,7 @@ from obelisk.curriculum import TaskPool
 from obelisk.env import GridWorldEnv
 from obelisk.env import cells as C
 from obelisk.tasks import Task
-from obelisk.tasks.angel_rooms import CURSE, ZOMBIES, angel_room, angel_rooms
+from obelisk.tasks.angel_rooms import CURSE, ZOMBIES, angel_room, angel_rooms, without_doors
 from obelisk.tasks.families.suite import violations
 
 from conftest import ROOT, compose_config
@@ -146,3 +146,18 @@ def test_experiment_strong_curse_curses_half_its_angel_rooms_at_four_times_the_p
     assert set(scales) == {1.0, -4.0} and 110 <= scales.count(-4.0) <= 190  # of 300: a half
     strong.curriculum.room_curse, strong.curriculum.room_curse_scale = 0.25, CURSE
     assert strong == angels  # nothing else differs
+
+
+def test_experiment_open_angel_twins_draws_the_strong_curse_rooms_with_their_doors_taken_away():
+    strong = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins_strong_curse")
+    opened = compose_config("run_dir=unused", "experiment=research/orchard_room_open_angel_twins")
+    pools = [TaskPool(**{k: v for k, v in c.curriculum.items() if k != "_target_"}, seed=0) for c in (strong, opened)]
+    for _ in range(20):
+        for pool in pools:
+            pool.refresh()
+        doored, free = pools[0].tasks[14:], pools[1].tasks[14:]
+        assert [replace(t, rows=without_doors(t.rows)) for t in doored] == free  # the same draws, doors empty
+        assert pools[0].tasks[:14] == pools[1].tasks[:14] and violations(pools[1].tasks) == []
+        assert all(C.PICKABLE not in sum(t.rows, ()) and C.ANGEL in sum(t.rows, ()) for t in free)
+    opened.curriculum.fresh_kind = strong.curriculum.fresh_kind
+    assert opened == strong  # nothing else differs

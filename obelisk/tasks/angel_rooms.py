@@ -16,6 +16,9 @@ There is no killer, fruit tree, cow or diggable cell, so no benchmark family's w
 of the fresh slots with each of open orchards, doorstep fruit rooms (``obelisk.tasks.orchards``) and
 angel rooms (``curriculum.fresh_kind=orchard_room_angel_twins``): the taste behind a door and the
 angels' kill, each read in imagination, are the two halves the test task puts together.
+``orchard_room_open_angel_twins`` draws the same thirds with the angel rooms' doors taken away
+(``curriculum.fresh_kind=orchard_room_open_angel_twins``): the angels free from the first step, so a kill
+comes in most trials, and in a cursed room the agent's choice is where it leads the zombies.
 ``scripts/unseen_angel_rooms.py`` probes them.
 
 >>> room = angel_room(torch.Generator().manual_seed(0), "angels0")
@@ -24,7 +27,11 @@ angels' kill, each read in imagination, are the two halves the test task puts to
 >>> mixed = orchard_room_angel_twins(6, torch.Generator().manual_seed(0))
 >>> [t.name for t in mixed]
 ['orchard0', 'orchard1', 'room2', 'room3', 'angels4', 'angels5']
+>>> C.PICKABLE in sum(without_doors(room.rows), ())
+False
 """
+
+from dataclasses import replace
 
 import torch
 
@@ -58,18 +65,31 @@ def angel_room(generator: torch.Generator, name: str, p_curse: float = 0.0, curs
     return Task(rows, name=name, angel_kill_scale=curse if cursed else 1.0)
 
 
+def without_doors(rows: tuple[tuple[int, ...], ...]) -> tuple[tuple[int, ...], ...]:
+    """``rows`` with every pickable cell (an angel room's doors) empty: the angels free from the first step."""
+    return tuple(tuple(C.EMPTY if v == C.PICKABLE else v for v in row) for row in rows)
+
+
 def angel_rooms(n: int, generator: torch.Generator, p_curse: float = 0.0, prefix: str = "angels") -> list[Task]:
     """``n`` angel rooms named ``f"{prefix}{i}"``; deterministic given ``generator``."""
     return [angel_room(generator, f"{prefix}{i}", p_curse) for i in range(n)]
 
 
 def orchard_room_angel_twins(
-    n: int, generator: torch.Generator, room_poison: float = 0.5, room_curse: float = 0.5, curse: float = CURSE
+    n: int,
+    generator: torch.Generator,
+    room_poison: float = 0.5,
+    room_curse: float = 0.5,
+    curse: float = CURSE,
+    opened: bool = False,
 ) -> list[Task]:
     """``n`` drawn twins in thirds: open orchards (fruit or poison at even odds), doorstep fruit rooms
     (a poison with probability ``room_poison``), then angel rooms (cursed, ``angel_kill_scale=curse``,
-    with probability ``room_curse``)."""
+    with probability ``room_curse``; ``opened``: their doors taken away, the same draws otherwise)."""
     third = n // 3
     orchards = orchard_twins(n - 2 * third, generator)
     rooms = [room_twin(generator, f"room{i}", p_poison=room_poison) for i in range(len(orchards), n - third)]
-    return orchards + rooms + [angel_room(generator, f"angels{i}", room_curse, curse) for i in range(n - third, n)]
+    angels = [angel_room(generator, f"angels{i}", room_curse, curse) for i in range(n - third, n)]
+    if opened:
+        angels = [replace(t, rows=without_doors(t.rows)) for t in angels]
+    return orchards + rooms + angels
