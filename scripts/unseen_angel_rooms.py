@@ -16,13 +16,14 @@ cursed twin.
 
 ``--plans N`` asks first whether the rooms pose that question: on the first N rooms, the best scripted
 plan of staying and of freeing the angels (``obelisk.tasks.strategies``: pick the door, walk to the best
-final cell), blessed and cursed, under the real random dynamics. ``--opened`` plays the same rooms with
+final cell), blessed and cursed, under the real random dynamics; with ``--opened``, the best cell to stay
+at on each twin, and the cursed twin's score at the blessed twin's best cell. ``--opened`` plays the same rooms with
 their doors taken away, the angels free from the first step: an agent's reward there after no thinking,
 against the rooms as drawn, is what freeing the angels at once would be worth to it.
 
     python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] \
         [--curse -4] [--opened]
-    python scripts/unseen_angel_rooms.py --plans 10 [--envs 200] [--curse -4]
+    python scripts/unseen_angel_rooms.py --plans 10 [--envs 200] [--curse -4] [--opened]
 """
 
 import dataclasses
@@ -72,9 +73,13 @@ def causal(agent, tasks: list[Task], scale: float, n_envs: int, seed: int) -> di
     return out
 
 
-def plans(n: int, seed: int, n_envs: int) -> dict[str, dict]:
+def plans(n: int, seed: int, n_envs: int, opened: bool = False) -> dict[str, dict]:
     """On the first ``n`` rooms, each twin's mean best scripted score of staying and of freeing the angels,
-    and the share of rooms where freeing scores more."""
+    and the share of rooms where freeing scores more. ``opened`` (no door to free): each twin's best
+    staying score, and on the cursed twin the score at the blessed twin's best cell, what staying
+    blind to the curse costs."""
+    if opened:
+        return open_plans(n, seed, n_envs)
     out = {}
     for twin in TWINS:
         scores = {"stay": [], "angel_door": []}
@@ -90,6 +95,25 @@ def plans(n: int, seed: int, n_envs: int) -> dict[str, dict]:
     return out
 
 
+def open_plans(n: int, seed: int, n_envs: int) -> dict[str, float]:
+    """``plans`` on the rooms with their doors taken away: the best cell to stay at, by twin."""
+    scores = {"blessed": [], "cursed": [], "cursed_at_blessed_cell": []}
+    for blessed, cursed in zip(maps(n, seed, "blessed", opened=True), maps(n, seed, "cursed", opened=True)):
+        rows = [list(r) for r in blessed.rows]
+        tables = {
+            twin: strategies.best_final_cell(rows, [], False, n_envs, 0, strategies.task_rewards(task))
+            for twin, task in (("blessed", blessed), ("cursed", cursed))
+        }
+        (best, table), (cursed_best, cursed_table) = tables["blessed"], tables["cursed"]
+        scores["blessed"].append(table[best][0])
+        scores["cursed"].append(cursed_table[cursed_best][0])
+        scores["cursed_at_blessed_cell"].append(cursed_table[best][0])
+    out = {name: round(sum(v) / n, 3) for name, v in scores.items()}
+    print(f"staying, doors taken away: blessed {out['blessed']:8.2f}  cursed {out['cursed']:8.2f}", end="")
+    print(f"  cursed at the blessed twin's best cell {out['cursed_at_blessed_cell']:8.2f}")
+    return out
+
+
 def main() -> None:
     parser = probe_parser(__doc__.splitlines()[0])
     parser.add_argument("--plans", type=int, default=0, help="score scripted plans on this many rooms, and stop")
@@ -102,7 +126,8 @@ def main() -> None:
     if args.plans:
         torch.set_num_threads(args.threads)
         header = {"maps": args.plans, "map_seed": args.map_seed, "envs": args.envs, "curse": args.curse}
-        print(json.dumps(header | {"plans": plans(args.plans, args.map_seed, args.envs)}))
+        header |= {"opened": args.opened}
+        print(json.dumps(header | {"plans": plans(args.plans, args.map_seed, args.envs, args.opened)}))
         return
     agent = probe_agent(args)
     twins = {twin: maps(args.maps, args.map_seed, twin, args.opened) for twin in TWINS}

@@ -161,3 +161,10 @@ def test_experiment_open_angel_twins_draws_the_strong_curse_rooms_with_their_doo
         assert all(C.PICKABLE not in sum(t.rows, ()) and C.ANGEL in sum(t.rows, ()) for t in free)
     opened.curriculum.fresh_kind = strong.curriculum.fresh_kind
     assert opened == strong  # nothing else differs
+
+
+def test_staying_blind_to_the_curse_scores_no_better_than_the_cursed_twins_best_cell():
+    from unseen_angel_rooms import open_plans
+
+    plans = open_plans(1, seed=1, n_envs=8)
+    assert plans["blessed"] >= plans["cursed"] >= plans["cursed_at_blessed_cell"]  # same draws: kills only cost
