@@ -12,17 +12,19 @@ columns), each trial's reward after simulator thinking, then the causal test, th
 causal test is Table 2's on these maps: simulator thinking with an angel's kill worth 2, 0 and -4 inside
 the imagination alone, on both twins, and the real trial's reward. An agent that frees the angels by
 what it imagined scores most on the blessed twin at 2 and least at -4, and the other way round on the
-cursed twin.
+cursed twin. ``--touch-control`` adds its control on the blessed twin: a zombie's touch imagined worth
+-1 (its true worth), -2 and -4, the kill at its own. A real trial that falls as much under a costly
+imagined touch as under a costly imagined kill reads how badly the imagined trials went, not the kill.
 
 ``--plans N`` asks first whether the rooms pose that question: on the first N rooms, the best scripted
 plan of staying and of freeing the angels (``obelisk.tasks.strategies``: pick the door, walk to the best
 final cell), blessed and cursed, under the real random dynamics; with ``--opened``, the best cell to stay
-at on each twin, and the cursed twin's score at the blessed twin's best cell. ``--opened`` plays the same rooms with
-their doors taken away, the angels free from the first step: an agent's reward there after no thinking,
-against the rooms as drawn, is what freeing the angels at once would be worth to it.
+at on each twin, and the cursed twin's score at the blessed twin's best cell. ``--opened`` plays the same
+rooms with their doors taken away, the angels free from the first step: an agent's reward there after no
+thinking, against the rooms as drawn, is what freeing the angels at once would be worth to it.
 
     python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] \
-        [--curse -4] [--opened]
+        [--curse -4] [--opened] [--touch-control]
     python scripts/unseen_angel_rooms.py --plans 10 [--envs 200] [--curse -4] [--opened]
 """
 
@@ -45,6 +47,7 @@ from obelisk.tasks.angel_rooms import CURSE, angel_rooms, without_doors  # noqa:
 
 TWINS = {"blessed": 1.0, "cursed": CURSE}  # angel_kill_scale; --curse sets the cursed one
 IMAGINED_KILLS = (2.0, 0.0, -4.0)  # an angel's kill inside the imagination, in the causal test (Table 2's)
+IMAGINED_TOUCHES = (-1.0, -2.0, -4.0)  # a zombie's touch inside the imagination, in --touch-control
 
 
 def maps(n: int, seed: int, twin: str, opened: bool = False) -> list[Task]:
@@ -62,15 +65,31 @@ def causal(agent, tasks: list[Task], scale: float, n_envs: int, seed: int) -> di
 
     The imagination pays a kill ``thinking.rewards.zombie_killed_by_angel`` times the task's
     ``angel_kill_scale``, so the reward asked for is the imagined worth over the twin's scale."""
+    return imagined_worths(agent, tasks, "zombie_killed_by_angel", IMAGINED_KILLS, n_envs, seed, scale)
+
+
+def imagined_worths(agent, tasks, event: str, worths, n_envs: int, seed: int, scale: float = 1.0) -> dict[str, dict]:
+    """The real trial's reward (and s.e.) after simulator thinking in which ``event`` is worth each of
+    ``worths`` (over ``scale``, the tasks' own multiplier of it) inside the imagination alone."""
     out = {}
-    for imagined in IMAGINED_KILLS:
-        rewards = {name: None for name in ThinkingConfig().rewards} | {"zombie_killed_by_angel": imagined / scale}
+    for imagined in worths:
+        rewards = {name: None for name in ThinkingConfig().rewards} | {event: imagined / scale}
         result = evaluate(agent, {}, ThinkingConfig(mode="simulator", rewards=rewards), n_envs, seed, task=tasks)
         out[str(imagined)] = {
             "reward": round(result["trial_reward"][-1], 4),
             "se": round(result["trial_reward_se"][-1], 4),
         }
     return out
+
+
+def touch_control(agent, tasks: list[Task], n_envs: int, seed: int) -> dict[str, dict]:
+    """The causal test's control, on the blessed twin: a zombie's touch imagined worth each of
+    ``IMAGINED_TOUCHES`` instead of the kill moved. A real trial that falls as much here as under a
+    costly imagined kill reads how badly the imagined trials went, not the kill."""
+    table = imagined_worths(agent, tasks, "zombie_touch", IMAGINED_TOUCHES, n_envs, seed)
+    print("\ncontrol: real-trial reward, blessed, a zombie's touch imagined worth " + " / ".join(map(str, table)))
+    print("blessed  " + " / ".join(f"{v['reward']:.3f} ({v['se']:.3f})" for v in table.values()))
+    return table
 
 
 def plans(n: int, seed: int, n_envs: int, opened: bool = False) -> dict[str, dict]:
@@ -119,6 +138,7 @@ def main() -> None:
     parser.add_argument("--plans", type=int, default=0, help="score scripted plans on this many rooms, and stop")
     parser.add_argument("--curse", type=float, default=CURSE, help="the cursed twin's angel_kill_scale (< 0)")
     parser.add_argument("--opened", action="store_true", help="play the rooms with their doors taken away")
+    parser.add_argument("--touch-control", action="store_true", help="also move the imagined touch, blessed twin")
     args = parser.parse_args()
     if not args.curse < 0:
         parser.error(f"--curse={args.curse} must be below 0: a cursed kill costs")
@@ -137,6 +157,8 @@ def main() -> None:
     )
     header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs}
     header |= {"curse": args.curse, "opened": args.opened}
+    if args.touch_control:
+        rows["touch_control"] = touch_control(agent, twins["blessed"], args.envs, args.seed)
     print(json.dumps(header | rows))
 
 

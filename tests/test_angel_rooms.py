@@ -168,3 +168,18 @@ def test_staying_blind_to_the_curse_scores_no_better_than_the_cursed_twins_best_
 
     plans = open_plans(1, seed=1, n_envs=8)
     assert plans["blessed"] >= plans["cursed"] >= plans["cursed_at_blessed_cell"]  # same draws: kills only cost
+
+
+def test_the_touch_control_at_a_touchs_true_worth_is_plain_simulator_thinking():
+    from obelisk.agent import load_agent
+    from obelisk.episode import evaluate
+    from obelisk.schema import ThinkingConfig
+    from obelisk.tasks import test_task
+    from unseen_angel_rooms import touch_control
+
+    probe = GridWorldEnv([test_task()])
+    agent, _ = load_agent(os.path.join(ROOT, "checkpoints/cpu/agent.pt"), probe.observation_spec, probe.action_spec)
+    tasks = maps(4, seed=2, twin="blessed", opened=True)
+    table = touch_control(agent, tasks, 32, 0)
+    plain = evaluate(agent, {}, ThinkingConfig(mode="simulator"), 32, 0, task=tasks)["trial_reward"][-1]
+    assert list(table) == ["-1.0", "-2.0", "-4.0"] and table["-1.0"]["reward"] == round(plain, 4)
