@@ -68,7 +68,9 @@ def causal(agent, tasks: list[Task], scale: float, n_envs: int, seed: int) -> di
     return imagined_worths(agent, tasks, "zombie_killed_by_angel", IMAGINED_KILLS, n_envs, seed, scale)
 
 
-def imagined_worths(agent, tasks, event: str, worths, n_envs: int, seed: int, scale: float = 1.0) -> dict[str, dict]:
+def imagined_worths(
+    agent, tasks: list[Task], event: str, worths: tuple[float, ...], n_envs: int, seed: int, scale: float = 1.0
+) -> dict[str, dict]:
     """The real trial's reward (and s.e.) after simulator thinking in which ``event`` is worth each of
     ``worths`` (over ``scale``, the tasks' own multiplier of it) inside the imagination alone."""
     out = {}
@@ -92,7 +94,7 @@ def touch_control(agent, tasks: list[Task], n_envs: int, seed: int) -> dict[str,
     return table
 
 
-def plans(n: int, seed: int, n_envs: int, opened: bool = False) -> dict[str, dict]:
+def plans(n: int, seed: int, n_envs: int, opened: bool = False) -> dict:
     """On the first ``n`` rooms, each twin's mean best scripted score of staying and of freeing the angels,
     and the share of rooms where freeing scores more. ``opened`` (no door to free): each twin's best
     staying score, and on the cursed twin the score at the blessed twin's best cell, what staying
