@@ -22,7 +22,8 @@ BASELINES = ("first_trial", "blank")  # a task's score: last trial minus this (o
 # What the curriculum's fresh slots draw: the generator's random tasks, fruit rooms of a kind
 # (obelisk.tasks.rooms), open fruit maps each fruit or poison at even odds, or half of those and half
 # doorstep rooms so twinned (obelisk.tasks.orchards), or thirds of orchards, doorstep rooms and angel rooms
-# (obelisk.tasks.angel_rooms), behind pickable doors or with their doors taken away
+# (obelisk.tasks.angel_rooms), behind pickable doors or with their doors taken away, or with strip rooms
+# (rooms behind a wall across the map, obelisk.tasks.strips) for the doorstep rooms
 ROOM_FRESH_KINDS = {
     "fruit_rooms": "one_door",
     "porous_rooms": "porous",
@@ -36,6 +37,7 @@ FRESH_KINDS = (
     "orchard_room_twins",
     "orchard_room_angel_twins",
     "orchard_room_open_angel_twins",
+    "orchard_strip_room_angel_twins",
 )
 ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or the most likely
 BINARISATIONS = ("threshold", "sample", "counts", "moves")  # D's output to bits (worldmodel.binarise)

@@ -18,13 +18,15 @@ a trained kind; ``scripts/lookalike_transfer.py`` holds hand-drawn maps of no tr
 training run's: the probe refuses the seed the agent's manifest names (``tests/test_research_recipes.py``
 checks seeds 0 and 2 against ``--map-seed 1``).
 
-``--kind`` draws fruit rooms of ``obelisk.tasks.rooms`` instead (``doorstep``, ``porous`` or ``one_door``),
+``--kind`` draws fruit rooms of ``obelisk.tasks.rooms`` instead (``doorstep``, ``porous``, ``one_door`` or
+``reach``), or strip rooms of ``obelisk.tasks.strips`` (``strip``: rooms behind a wall across the map),
 each played as both twins in the same way: their trees are reached only by digging in, so the taste is
 had only by acting through a door. Rooms have few layouts, so a room probe's maps are mostly layouts an
 agent trained on ``curriculum.fresh_kind=orchard_room_twins`` has drawn; what it never saw is which twin
 a map is, and each is played as both.
 
-    python scripts/unseen_orchards.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] [--kind doorstep]
+    python scripts/unseen_orchards.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] \
+        [--kind doorstep|reach|strip]
 """
 
 import argparse
@@ -46,19 +48,21 @@ from obelisk.schema import ThinkingConfig  # noqa: E402
 from obelisk.tasks import Task, test_task  # noqa: E402
 from obelisk.tasks.orchards import orchard_twins  # noqa: E402
 from obelisk.tasks.rooms import ROOM_KINDS, fruit_rooms  # noqa: E402
+from obelisk.tasks.strips import strip_rooms  # noqa: E402
 
 TWINS = {"fruit": 1.0, "poison": -1.0}
 IMAGINED_WORTHS = (1.0, 0.0, -1.0)  # a fruit's worth inside the imagination, in the causal test
 
 
-KINDS = ("orchard", *(kind for kind in ROOM_KINDS if kind != "door_rows"))
+KINDS = ("orchard", *(kind for kind in ROOM_KINDS if kind != "door_rows"), "strip")
+DRAWN = {"orchard": orchard_twins, "strip": strip_rooms}  # the kinds not drawn by fruit_rooms
 
 
 def maps(n: int, seed: int, twin: str, kind: str = "orchard") -> list[Task]:
     """``n`` drawn orchards or fruit rooms of ``kind`` (deterministic given ``seed``), all as the ``twin``
     (fruit or poison)."""
     generator = torch.Generator().manual_seed(seed)
-    drawn = orchard_twins(n, generator) if kind == "orchard" else fruit_rooms(n, generator, kind=kind)
+    drawn = DRAWN[kind](n, generator) if kind in DRAWN else fruit_rooms(n, generator, kind=kind)
     return [dataclasses.replace(t, fruit_scale=TWINS[twin], name=f"{t.name}/{twin}") for t in drawn]
 
 

@@ -14,6 +14,7 @@ from obelisk.env import cells as C
 from obelisk.tasks import Task
 from obelisk.tasks.angel_rooms import CURSE, ZOMBIES, angel_room, angel_rooms, without_doors
 from obelisk.tasks.families.suite import violations
+from obelisk.tasks.strips import benchmark_walls, walls
 
 from conftest import ROOT, compose_config
 
@@ -161,6 +162,24 @@ def test_experiment_open_angel_twins_draws_the_strong_curse_rooms_with_their_doo
         assert all(C.PICKABLE not in sum(t.rows, ()) and C.ANGEL in sum(t.rows, ()) for t in free)
     opened.curriculum.fresh_kind = strong.curriculum.fresh_kind
     assert opened == strong  # nothing else differs
+
+
+def test_experiment_strip_rooms_draws_its_parents_thirds_with_strip_rooms_for_its_doorstep_rooms():
+    angels = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins")
+    strip = compose_config("run_dir=unused", "experiment=research/orchard_strip_room_angel_twins")
+    pools = [TaskPool(**{k: v for k, v in c.curriculum.items() if k != "_target_"}, seed=0) for c in (angels, strip)]
+    for episode in range(20):
+        for pool in pools:
+            pool.refresh()
+        tasks = pools[1].tasks
+        assert violations(tasks) == [] and (episode or tasks[:8] == pools[0].tasks[:8])  # orchards, as drawn there
+        for room in tasks[8:14]:  # strip rooms, the agent never at the doorstep itself
+            agent = _cells(room, C.AGENT)[0]
+            assert C.TREE in sum(room.rows, ()) and C.DIGGABLE not in [room.rows[r][c] for r, c in _around(*agent)]
+            assert walls(room.rows) not in benchmark_walls()
+        assert all(C.ANGEL in sum(t.rows, ()) and C.PICKABLE in sum(t.rows, ()) for t in tasks[14:])
+    strip.curriculum.fresh_kind = angels.curriculum.fresh_kind
+    assert strip == angels  # nothing else differs
 
 
 def test_staying_blind_to_the_curse_scores_no_better_than_the_cursed_twins_best_cell():

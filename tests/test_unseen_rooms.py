@@ -76,3 +76,35 @@ def test_random_actions_harvest_a_room_dug_from_its_doorstep_and_repeat_under_a_
     no_killer = Task.from_ascii("TTT#.....\nDDD#.....\n.@......." + "\n........." * 6)
     assert random_policy_harvest([no_killer], 2000, seed=0) == (0.0, 0.0)  # no killer, no way in
     assert random_policy_harvest(maps(20, seed=1), 2000, seed=0)[0] < chance[0]
+
+
+def _steps_to_doorstep(rows) -> int:
+    """Walking steps (on open cells) from the agent to the nearest open cell beside a door."""
+    start = next((r, c) for r, row in enumerate(rows) for c, v in enumerate(row) if v == C.AGENT)
+    dist, todo = {start: 0}, [start]
+    while todo:
+        r, c = cell = todo.pop(0)
+        around = [(r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)]
+        around = [n for n in around if 0 <= n[0] < C.SIZE and 0 <= n[1] < C.SIZE]
+        if any(rows[n[0]][n[1]] == C.DIGGABLE for n in around):
+            return dist[cell]
+        for n in around:
+            if n not in dist and rows[n[0]][n[1]] in (C.EMPTY, C.KILLER):
+                dist[n] = dist[cell] + 1
+                todo.append(n)
+    raise AssertionError("no door can be reached")
+
+
+def test_reach_rooms_put_the_agent_one_to_three_steps_from_the_doorstep_its_killers_beside_it():
+    tasks = maps(60, seed=1, kind="reach")
+    assert len({t.rows for t in tasks}) == 60
+    steps = [_steps_to_doorstep(t.rows) for t in tasks]
+    assert set(steps) == {1, 2, 3}  # each distance is drawn; none at the doorstep itself
+    for task in tasks:
+        assert not any(task.contains_all(combo) for combo in withheld_combinations(DEFAULT_WITHHELD))
+        (r, c), killers = _where(task, C.AGENT)[0], _where(task, C.KILLER)
+        assert 1 <= len(killers) <= 2 and all(abs(r - kr) + abs(c - kc) == 1 for kr, kc in killers)
+
+
+def _where(task: Task, code: int) -> list[tuple[int, int]]:
+    return [(r, c) for r, row in enumerate(task.rows) for c, v in enumerate(row) if v == code]

@@ -26,8 +26,8 @@ random_flip: false
 # generation event replaces them. Not in the paper: on its fixed starting maps a skill can be a
 # habit of one map (docs/results.md).
 fresh_tasks: 0
-fresh_kind: random     # the generator's random tasks, fruit_rooms (trees behind a diggable door, obelisk/tasks/rooms.py), porous_rooms (the same, each wall cell a door at even odds), doorstep_rooms (porous, the agent beside a door), door_rows (dig_to_trees drawn anew), orchard_twins (open orchards, each fruit or poison, obelisk/tasks/orchards.py), orchard_room_twins (half of those, half doorstep rooms so twinned), orchard_room_angel_twins (thirds: orchards, doorstep rooms, angel rooms behind pickable doors, obelisk/tasks/angel_rooms.py) or orchard_room_open_angel_twins (the same, the angel rooms' doors taken away)
+fresh_kind: random     # the generator's random tasks, fruit_rooms (trees behind a diggable door, obelisk/tasks/rooms.py), porous_rooms (the same, each wall cell a door at even odds), doorstep_rooms (porous, the agent beside a door), door_rows (dig_to_trees drawn anew), orchard_twins (open orchards, each fruit or poison, obelisk/tasks/orchards.py), orchard_room_twins (half of those, half doorstep rooms so twinned), orchard_room_angel_twins (thirds: orchards, doorstep rooms, angel rooms behind pickable doors, obelisk/tasks/angel_rooms.py) orchard_room_open_angel_twins (the same, the angel rooms' doors taken away) or orchard_strip_room_angel_twins (the same thirds, strip rooms for the doorstep rooms: rooms behind a wall across the map, obelisk/tasks/strips.py)
 fresh_rooms: 0.5       # the probability that a fresh random task has rooms
-room_poison: 0.5       # the probability that a room twin's fruit is a poison (orchard_room_twins)
-room_curse: 0.5        # the probability that an angel room's angel kills cost (orchard_room_angel_twins, orchard_room_open_angel_twins)
+room_poison: 0.5       # the probability that a room twin's fruit is a poison (orchard_room_twins and the three angel-room kinds)
+room_curse: 0.5        # the probability that an angel room's angel kills cost (the three angel-room kinds)
 room_curse_scale: -2.0 # a cursed angel room's angel_kill_scale, below 0: -2, each kill costs twice what it pays elsewhere

@@ -19,7 +19,9 @@ angels' kill, each read in imagination, are the two halves the test task puts to
 ``orchard_room_open_angel_twins`` draws the same thirds with the angel rooms' doors taken away
 (``curriculum.fresh_kind=orchard_room_open_angel_twins``): the angels free from the first step, so a kill
 comes in most trials, and in a cursed room the agent's choice is where it leads the zombies.
-``scripts/unseen_angel_rooms.py`` probes them.
+``orchard_strip_room_angel_twins`` draws its fruit rooms as strip rooms instead
+(``obelisk.tasks.strips``: rooms behind a wall across the map, the agent one to three steps from a
+doorstep), the rest as ``orchard_room_angel_twins`` does. ``scripts/unseen_angel_rooms.py`` probes the angel rooms.
 
 >>> room = angel_room(torch.Generator().manual_seed(0), "angels0")
 >>> sorted(room.elements()), room.angel_kill_scale
@@ -82,13 +84,15 @@ def orchard_room_angel_twins(
     room_curse: float = 0.5,
     curse: float = CURSE,
     opened: bool = False,
+    room_kind: str = "doorstep",
 ) -> list[Task]:
-    """``n`` drawn twins in thirds: open orchards (fruit or poison at even odds), doorstep fruit rooms
-    (a poison with probability ``room_poison``), then angel rooms (cursed, ``angel_kill_scale=curse``,
-    with probability ``room_curse``; ``opened``: their doors taken away, the same draws otherwise)."""
+    """``n`` drawn twins in thirds: open orchards (fruit or poison at even odds), fruit rooms of
+    ``room_kind`` (``obelisk.tasks.rooms.ROOM_KINDS``, a poison with probability ``room_poison``), then
+    angel rooms (cursed, ``angel_kill_scale=curse``, with probability ``room_curse``; ``opened``: their
+    doors taken away, the same draws otherwise)."""
     third = n // 3
     orchards = orchard_twins(n - 2 * third, generator)
-    rooms = [room_twin(generator, f"room{i}", p_poison=room_poison) for i in range(len(orchards), n - third)]
+    rooms = [room_twin(generator, f"room{i}", room_kind, room_poison) for i in range(len(orchards), n - third)]
     angels = [angel_room(generator, f"angels{i}", room_curse, curse) for i in range(n - third, n)]
     if opened:
         angels = [replace(t, rows=without_doors(t.rows)) for t in angels]

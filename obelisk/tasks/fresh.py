@@ -33,10 +33,10 @@ class FreshDraw:
     Args:
         kind: what the slots draw (``obelisk.choices.FRESH_KINDS``).
         fresh_rooms: the probability that a random task has rooms (``random``).
-        room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins``,
-            ``orchard_room_angel_twins``, ``orchard_room_open_angel_twins``).
+        room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins`` and
+            the three angel-room kinds).
         room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins``,
-            ``orchard_room_open_angel_twins``).
+            ``orchard_room_open_angel_twins``, ``orchard_strip_room_angel_twins``).
         room_curse_scale: a cursed angel room's ``Task.angel_kill_scale``, below 0: its kills cost.
     """
 
@@ -80,5 +80,8 @@ DRAWS: dict[str, Draw] = {
     ),
     "orchard_room_open_angel_twins": lambda draw, n, generator, guarded: orchard_room_angel_twins(
         n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, opened=True
+    ),
+    "orchard_strip_room_angel_twins": lambda draw, n, generator, guarded: orchard_room_angel_twins(
+        n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, room_kind="strip"
     ),
 }

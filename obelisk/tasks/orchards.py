@@ -26,6 +26,7 @@ import torch
 
 from obelisk.env import cells as C
 from obelisk.tasks.rooms import fruit_room
+from obelisk.tasks.strips import strip_room
 from obelisk.tasks.task import Task
 
 TREES = (2, 8)  # the fewest and most fruit trees on a drawn orchard
@@ -90,9 +91,10 @@ def _fruit_or_poison(task: Task, generator: torch.Generator, p_poison: float = 0
 
 
 def room_twin(generator: torch.Generator, name: str, kind: str = "doorstep", p_poison: float = 0.5) -> Task:
-    """One fruit room of ``kind`` (``obelisk.tasks.rooms.ROOM_KINDS``), its fruit a poison with probability
-    ``p_poison``."""
-    return _fruit_or_poison(fruit_room(generator, name, kind), generator, p_poison)
+    """One fruit room of ``kind`` (``obelisk.tasks.rooms.ROOM_KINDS``, or ``strip``: ``obelisk.tasks.strips``),
+    its fruit a poison with probability ``p_poison``."""
+    room = strip_room(generator, name) if kind == "strip" else fruit_room(generator, name, kind)
+    return _fruit_or_poison(room, generator, p_poison)
 
 
 def orchard_twins(n: int, generator: torch.Generator, prefix: str = "orchard") -> list[Task]:

@@ -15,6 +15,11 @@ anew: a whole row or column of doors with fruit trees behind it, on one side of 
 opposite ones, and the agent ringed by four to eight killers (``curriculum.fresh_kind=door_rows``).
 ``scripts/unseen_rooms.py`` measures how often random actions dig in on each.
 
+``reach`` rooms have one door, like ``one_door`` rooms, and the agent one to three steps from the
+doorstep, one or two killers beside it, as on the angels family's maps: ``scripts/unseen_orchards.py
+--kind reach`` asks whether an agent digs in from a distance. ``obelisk.tasks.strips`` draws rooms
+behind a wall across the map instead.
+
 >>> tasks = fruit_rooms(3, torch.Generator().manual_seed(1))
 >>> [t.name for t in tasks], {frozenset(t.elements()) for t in tasks} == {frozenset(ELEMENTS)}
 (['room0', 'room1', 'room2'], True)
@@ -27,8 +32,15 @@ from obelisk.tasks.generate import CORNER_ROOMS
 from obelisk.tasks.task import Task
 
 ELEMENTS = ("agent", "stone", "diggable", "fruit_tree", "killer")
-ROOM_KINDS = ("one_door", "porous", "doorstep", "door_rows")
-KILLERS = {"one_door": (1, 2), "porous": (2, 4), "doorstep": (1, 3), "door_rows": (4, 8)}  # fewest and most
+ROOM_KINDS = ("one_door", "porous", "doorstep", "door_rows", "reach")
+KILLERS = {
+    "one_door": (1, 2),
+    "porous": (2, 4),
+    "doorstep": (1, 3),
+    "door_rows": (4, 8),
+    "reach": (1, 2),
+}  # fewest, most
+REACH = 3  # a reach room's agent stands 1 to REACH steps from the doorstep
 
 
 def beside(mask: torch.Tensor) -> torch.Tensor:
@@ -52,11 +64,13 @@ def fruit_room(generator: torch.Generator, name: str, kind: str = "one_door") ->
 
     ``kind="porous"``: each other wall cell is diggable too at even odds, and 2-4 killers stand
     outside. ``kind="doorstep"``: a porous room, with the agent on a cell beside a door and 1-3
-    killers on the open cells beside the agent (as many as there are)."""
+    killers on the open cells beside the agent (as many as there are). ``kind="reach"``: a room
+    with one door, the agent 1 to ``REACH`` steps (on open cells) from the cells beside it, 1-2
+    killers beside the agent."""
     corner = int(torch.randint(CORNER_ROOMS.shape[0], (1,), generator=generator))
     shape = int(torch.randint(CORNER_ROOMS.shape[1], (1,), generator=generator))
     wall, interior, door = CORNER_ROOMS[corner, shape]
-    if kind != "one_door":  # a setting of the whole draw, never a branch on one map's cells
+    if kind not in ("one_door", "reach"):  # a setting of the whole draw, never a branch on one map's cells
         more = wall & (torch.rand(C.N_CELLS, generator=generator) < 0.5)
         wall, door = wall & ~more, door | more
     grid = torch.zeros(C.N_CELLS, dtype=torch.uint8)
@@ -64,8 +78,10 @@ def fruit_room(generator: torch.Generator, name: str, kind: str = "one_door") ->
     outside = ~(wall | interior | door)
     low, high = KILLERS[kind]
     n_killers = low + int(torch.randint(high - low + 1, (1,), generator=generator))
-    if kind == "doorstep":
-        agent = pick(outside & beside(door), 1, generator)
+    if kind in ("doorstep", "reach"):
+        agent = pick(
+            steps_from_doorstep(outside, door, generator) if kind == "reach" else outside & beside(door), 1, generator
+        )
         grid[agent] = C.AGENT
         grid[pick(outside & beside(grid == C.AGENT), n_killers, generator)] = C.KILLER
     else:
@@ -73,6 +89,19 @@ def fruit_room(generator: torch.Generator, name: str, kind: str = "one_door") ->
         grid[cells[0]], grid[cells[1:]] = C.AGENT, C.KILLER
     rows = tuple(tuple(int(v) for v in row) for row in grid.view(C.SIZE, C.SIZE))
     return Task(rows, name=name)
+
+
+def steps_from_doorstep(outside: torch.Tensor, door: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
+    """``[81]`` bool: the open cells a drawn 1 to ``REACH`` steps from the cells beside a door (fewer
+    where the map has no cell so far), walking on open cells only."""
+    rings, seen = [outside & beside(door)], outside & beside(door)
+    for _ in range(REACH):
+        rings.append(outside & beside(rings[-1]) & ~seen)
+        seen = seen | rings[-1]
+    steps = 1 + _draw(generator, REACH)
+    while not rings[steps].any():
+        steps -= 1
+    return rings[steps]
 
 
 def _draw(generator: torch.Generator, high: int) -> int:

@@ -1,0 +1,63 @@
+"""Strip rooms (``obelisk.tasks.strips``) and their probe (``scripts/fruit_for_angels.py``)."""
+
+import os
+import sys
+
+import pytest
+import torch
+
+from obelisk.env import cells as C
+from obelisk.tasks.families.suite import FAMILIES, violations
+from obelisk.tasks.families.maps import symmetry
+from obelisk.tasks.strips import benchmark_walls, strip_room, strip_rooms, walls
+
+from conftest import ROOT
+from test_unseen_rooms import _steps_to_doorstep
+
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from fruit_for_angels import fruit_for_angels  # noqa: E402
+
+
+def _rooms_behind(rows) -> list[set]:
+    """The regions of cells walled off from the agent by stone and doors (trees count as cells)."""
+    start = next((r, c) for r, row in enumerate(rows) for c, v in enumerate(row) if v == C.AGENT)
+    open_cells = {(r, c) for r in range(C.SIZE) for c in range(C.SIZE) if rows[r][c] not in (C.STONE, C.DIGGABLE)}
+    regions, seen = [], set()
+    for first in sorted(open_cells):
+        if first in seen:
+            continue
+        region, todo = {first}, [first]
+        while todo:
+            r, c = todo.pop()
+            for n in ((r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)):
+                if n in open_cells and n not in region:
+                    region.add(n)
+                    todo.append(n)
+        seen |= region
+        regions.append(region)
+    return [region for region in regions if start not in region]
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_a_strip_room_walls_its_fruit_in_behind_a_door_and_puts_the_agent_one_to_three_steps_off(seed):
+    room = strip_room(torch.Generator().manual_seed(seed), "strip0")
+    behind = _rooms_behind(room.rows)
+    trees = {(r, c) for r, row in enumerate(room.rows) for c, v in enumerate(row) if v == C.TREE}
+    assert trees and any(trees == region for region in behind)  # one room, all fruit, closed off
+    assert 1 <= _steps_to_doorstep(room.rows) <= 3
+    assert room.elements() == {"agent", "stone", "diggable", "fruit_tree", "killer"} and violations([room]) == []
+
+
+def test_no_strip_room_has_a_benchmark_maps_walls_in_any_symmetry():
+    test_walls = walls(FAMILIES["angels"].split("test")[0].task.rows)
+    assert {symmetry(test_walls, s) for s in range(8)} <= benchmark_walls()  # the screen holds the families'
+    rooms = strip_rooms(400, torch.Generator().manual_seed(0))
+    assert len({t.rows for t in rooms}) == 400 and not any(walls(t.rows) in benchmark_walls() for t in rooms)
+    assert strip_rooms(3, torch.Generator().manual_seed(0)) == rooms[:3]  # deterministic given the generator
+
+
+def test_fruit_for_angels_keeps_the_familys_walls_and_leaves_nothing_but_fruit_to_earn():
+    family, probe = FAMILIES["angels"].split("validation"), fruit_for_angels("validation")
+    assert len(probe) == len(family) and all(walls(p.rows) == walls(m.task.rows) for p, m in zip(probe, family))
+    assert all(C.ANGEL not in sum(t.rows, ()) and C.ZOMBIE not in sum(t.rows, ()) for t in probe)
+    assert all(C.TREE in sum(t.rows, ()) for t in probe)
