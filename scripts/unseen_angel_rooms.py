@@ -15,6 +15,8 @@ what it imagined scores most on the blessed twin at 2 and least at -4, and the o
 cursed twin. ``--touch-control`` adds its control on the blessed twin: a zombie's touch imagined worth
 -1 (its true worth), -2 and -4, the kill at its own. A real trial that falls as much under a costly
 imagined touch as under a costly imagined kill reads how badly the imagined trials went, not the kill.
+``--kills`` counts the angels' kills in each trial, imagined and real, after simulator thinking and with
+none: how often an imagined trial shows the event the causal test moves.
 
 ``--plans N`` asks first whether the rooms pose that question: on the first N rooms, the best scripted
 plan of staying and of freeing the angels (``obelisk.tasks.strategies``: pick the door, walk to the best
@@ -24,7 +26,7 @@ rooms with their doors taken away, the angels free from the first step: an agent
 thinking, against the rooms as drawn, is what freeing the angels at once would be worth to it.
 
     python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] \
-        [--curse -4] [--opened] [--touch-control]
+        [--curse -4] [--opened] [--touch-control] [--kills]
     python scripts/unseen_angel_rooms.py --plans 10 [--envs 200] [--curse -4] [--opened]
 """
 
@@ -39,7 +41,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from unseen_orchards import probe_agent, probe_parser, report  # noqa: E402
 
-from obelisk.episode import evaluate  # noqa: E402
+from obelisk.env import GridWorldEnv  # noqa: E402
+from obelisk.env import cells as C  # noqa: E402
+from obelisk.episode import evaluate, run_episode, thinking_env  # noqa: E402
 from obelisk.schema import ThinkingConfig  # noqa: E402
 from obelisk.tasks import Task  # noqa: E402
 from obelisk.tasks import strategies  # noqa: E402
@@ -81,6 +85,37 @@ def imagined_worths(
             "reward": round(result["trial_reward"][-1], 4),
             "se": round(result["trial_reward_se"][-1], 4),
         }
+    return out
+
+
+class KillCounter:
+    """A ``ThinkingEnv`` recorder: per trial, the zombies its true world has lost by the trial's end.
+    Angel rooms hold no killer, so each is an angel's kill."""
+
+    def start(self, env) -> None:
+        self.first = _zombies(env.real.initial_state()["grid"])
+        self.left = [self.first.clone() for _ in range(env.n_trials)]
+
+    def step(self, trial, seen_obs, true_world, perceived, true_reward) -> None:
+        self.left[trial] = _zombies(true_world.grid)
+
+    def per_trial(self) -> list[float]:
+        return [round(float((self.first - left).float().mean()), 3) for left in self.left]
+
+
+def _zombies(grid: torch.Tensor) -> torch.Tensor:
+    return (grid == C.ZOMBIE).flatten(1).sum(1)
+
+
+def kills(agent, tasks: list[Task], n_envs: int, seed: int) -> dict[str, list[float]]:
+    """The angels' kills in each trial, imagined and real, after simulator thinking and with none."""
+    out = {}
+    for mode in ("simulator", "none"):
+        real = GridWorldEnv(tasks, replicas=max(1, n_envs // len(tasks)), seed=seed)
+        env = thinking_env(real, ThinkingConfig(mode=mode), seed)
+        env.recorder = counter = KillCounter()
+        run_episode(agent, env, seed)
+        out[mode] = counter.per_trial()
     return out
 
 
@@ -141,6 +176,7 @@ def main() -> None:
     parser.add_argument("--curse", type=float, default=CURSE, help="the cursed twin's angel_kill_scale (< 0)")
     parser.add_argument("--opened", action="store_true", help="play the rooms with their doors taken away")
     parser.add_argument("--touch-control", action="store_true", help="also move the imagined touch, blessed twin")
+    parser.add_argument("--kills", action="store_true", help="also count the angels' kills in each trial")
     args = parser.parse_args()
     if not args.curse < 0:
         parser.error(f"--curse={args.curse} must be below 0: a cursed kill costs")
@@ -161,6 +197,11 @@ def main() -> None:
     header |= {"curse": args.curse, "opened": args.opened}
     if args.touch_control:
         rows["touch_control"] = touch_control(agent, twins["blessed"], args.envs, args.seed)
+    if args.kills:
+        rows["kills"] = {twin: kills(agent, tasks, args.envs, args.seed) for twin, tasks in twins.items()}
+        print("\nangels' kills a trial: trials 1 / 2 / 3 / real after simulator thinking; real with none")
+        for twin, table in rows["kills"].items():
+            print(f"{twin:<9}" + " / ".join(f"{v:.3f}" for v in table["simulator"]) + f"; {table['none'][0]:.3f}")
     print(json.dumps(header | rows))
 
 

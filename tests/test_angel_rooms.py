@@ -202,3 +202,16 @@ def test_the_touch_control_at_a_touchs_true_worth_is_plain_simulator_thinking():
     table = touch_control(agent, tasks, 32, 0)
     plain = evaluate(agent, {}, ThinkingConfig(mode="simulator"), 32, 0, task=tasks)["trial_reward"][-1]
     assert list(table) == ["-1.0", "-2.0", "-4.0"] and table["-1.0"]["reward"] == round(plain, 4)
+
+
+def test_the_kill_counter_counts_each_trials_angel_kills_imagined_and_real():
+    from obelisk.agent import load_agent
+    from obelisk.tasks import test_task
+    from unseen_angel_rooms import kills
+
+    probe = GridWorldEnv([test_task()])
+    agent, _ = load_agent(os.path.join(ROOT, "checkpoints/cpu/agent.pt"), probe.observation_spec, probe.action_spec)
+    penned = "ZA#......\nA#.......\n#........\n" + ".........\n" + "....@....\n" + ".........\n" * 4
+    walled = "A........\n" + ".........\n" * 3 + "....@....\n" + ".........\n" * 2 + "........#\n.......#Z\n"
+    assert kills(agent, [Task.from_ascii(penned)], 16, 0) == {"simulator": [1.0] * 4, "none": [1.0]}  # at once
+    assert kills(agent, [Task.from_ascii(walled)], 16, 0) == {"simulator": [0.0] * 4, "none": [0.0]}  # never

@@ -78,11 +78,9 @@ def fruit_room(generator: torch.Generator, name: str, kind: str = "one_door") ->
     outside = ~(wall | interior | door)
     low, high = KILLERS[kind]
     n_killers = low + int(torch.randint(high - low + 1, (1,), generator=generator))
-    if kind in ("doorstep", "reach"):
-        agent = pick(
-            steps_from_doorstep(outside, door, generator) if kind == "reach" else outside & beside(door), 1, generator
-        )
-        grid[agent] = C.AGENT
+    if kind in ("doorstep", "reach"):  # the agent near a door, its killers beside it
+        start = steps_from_doorstep(outside, door, generator) if kind == "reach" else outside & beside(door)
+        grid[pick(start, 1, generator)] = C.AGENT
         grid[pick(outside & beside(grid == C.AGENT), n_killers, generator)] = C.KILLER
     else:
         cells = pick(outside, 1 + n_killers, generator)
