@@ -15,8 +15,8 @@ what it imagined scores most on the blessed twin at 2 and least at -4, and the o
 cursed twin. ``--touch-control`` adds its control on the blessed twin: a zombie's touch imagined worth
 -1 (its true worth), -2 and -4, the kill at its own. A real trial that falls as much under a costly
 imagined touch as under a costly imagined kill reads how badly the imagined trials went, not the kill.
-``--kills`` counts the angels' kills in each trial, imagined and real, after simulator thinking and with
-none: how often an imagined trial shows the event the causal test moves.
+``--kills`` counts the angels' kills in each trial instead, imagined and real, after simulator thinking and
+with none: how often an imagined trial shows the event the causal test moves.
 
 ``--plans N`` asks first whether the rooms pose that question: on the first N rooms, the best scripted
 plan of staying and of freeing the angels (``obelisk.tasks.strategies``: pick the door, walk to the best
@@ -26,7 +26,8 @@ rooms with their doors taken away, the angels free from the first step: an agent
 thinking, against the rooms as drawn, is what freeing the angels at once would be worth to it.
 
     python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] \
-        [--curse -4] [--opened] [--touch-control] [--kills]
+        [--curse -4] [--opened] [--touch-control]
+    python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 --kills [--curse -4] [--opened]
     python scripts/unseen_angel_rooms.py --plans 10 [--envs 200] [--curse -4] [--opened]
 """
 
@@ -176,7 +177,7 @@ def main() -> None:
     parser.add_argument("--curse", type=float, default=CURSE, help="the cursed twin's angel_kill_scale (< 0)")
     parser.add_argument("--opened", action="store_true", help="play the rooms with their doors taken away")
     parser.add_argument("--touch-control", action="store_true", help="also move the imagined touch, blessed twin")
-    parser.add_argument("--kills", action="store_true", help="also count the angels' kills in each trial")
+    parser.add_argument("--kills", action="store_true", help="count the angels' kills in each trial, and stop")
     args = parser.parse_args()
     if not args.curse < 0:
         parser.error(f"--curse={args.curse} must be below 0: a cursed kill costs")
@@ -189,19 +190,21 @@ def main() -> None:
         return
     agent = probe_agent(args)
     twins = {twin: maps(args.maps, args.map_seed, twin, args.opened) for twin in TWINS}
+    header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs}
+    header |= {"curse": args.curse, "opened": args.opened}
+    if args.kills:
+        table = {twin: kills(agent, tasks, args.envs, args.seed) for twin, tasks in twins.items()}
+        print("angels' kills a trial: trials 1 / 2 / 3 / real after simulator thinking; real with none")
+        for twin, row in table.items():
+            print(f"{twin:<9}" + " / ".join(f"{v:.3f}" for v in row["simulator"]) + f"; {row['none'][0]:.3f}")
+        print(json.dumps(header | {"kills": table}))
+        return
     title = "real-trial reward, an angel's kill imagined worth " + " / ".join(map(str, IMAGINED_KILLS))
     rows = report(
         agent, twins, lambda twin, tasks: causal(agent, tasks, TWINS[twin], args.envs, args.seed), title, args
     )
-    header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs}
-    header |= {"curse": args.curse, "opened": args.opened}
     if args.touch_control:
         rows["touch_control"] = touch_control(agent, twins["blessed"], args.envs, args.seed)
-    if args.kills:
-        rows["kills"] = {twin: kills(agent, tasks, args.envs, args.seed) for twin, tasks in twins.items()}
-        print("\nangels' kills a trial: trials 1 / 2 / 3 / real after simulator thinking; real with none")
-        for twin, table in rows["kills"].items():
-            print(f"{twin:<9}" + " / ".join(f"{v:.3f}" for v in table["simulator"]) + f"; {table['none'][0]:.3f}")
     print(json.dumps(header | rows))
 
 

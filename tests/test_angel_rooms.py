@@ -149,10 +149,16 @@ def test_experiment_strong_curse_curses_half_its_angel_rooms_at_four_times_the_p
     assert strong == angels  # nothing else differs
 
 
+def _recipes_and_pools(*recipes: str) -> tuple[list, list[TaskPool]]:
+    """The composed configs of ``research/<recipe>`` and a training pool of each, at seed 0."""
+    configs = [compose_config("run_dir=unused", f"experiment=research/{recipe}") for recipe in recipes]
+    return configs, [TaskPool(**{k: v for k, v in c.curriculum.items() if k != "_target_"}, seed=0) for c in configs]
+
+
 def test_experiment_open_angel_twins_draws_the_strong_curse_rooms_with_their_doors_taken_away():
-    strong = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins_strong_curse")
-    opened = compose_config("run_dir=unused", "experiment=research/orchard_room_open_angel_twins")
-    pools = [TaskPool(**{k: v for k, v in c.curriculum.items() if k != "_target_"}, seed=0) for c in (strong, opened)]
+    (strong, opened), pools = _recipes_and_pools(
+        "orchard_room_angel_twins_strong_curse", "orchard_room_open_angel_twins"
+    )
     for _ in range(20):
         for pool in pools:
             pool.refresh()
@@ -165,9 +171,7 @@ def test_experiment_open_angel_twins_draws_the_strong_curse_rooms_with_their_doo
 
 
 def test_experiment_strip_rooms_draws_its_parents_thirds_with_strip_rooms_for_its_doorstep_rooms():
-    angels = compose_config("run_dir=unused", "experiment=research/orchard_room_angel_twins")
-    strip = compose_config("run_dir=unused", "experiment=research/orchard_strip_room_angel_twins")
-    pools = [TaskPool(**{k: v for k, v in c.curriculum.items() if k != "_target_"}, seed=0) for c in (angels, strip)]
+    (angels, strip), pools = _recipes_and_pools("orchard_room_angel_twins", "orchard_strip_room_angel_twins")
     for episode in range(20):
         for pool in pools:
             pool.refresh()

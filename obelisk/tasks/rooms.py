@@ -33,13 +33,8 @@ from obelisk.tasks.task import Task
 
 ELEMENTS = ("agent", "stone", "diggable", "fruit_tree", "killer")
 ROOM_KINDS = ("one_door", "porous", "doorstep", "door_rows", "reach")
-KILLERS = {
-    "one_door": (1, 2),
-    "porous": (2, 4),
-    "doorstep": (1, 3),
-    "door_rows": (4, 8),
-    "reach": (1, 2),
-}  # fewest, most
+# The fewest and most killers on a map of each kind.
+KILLERS = {"one_door": (1, 2), "porous": (2, 4), "doorstep": (1, 3), "door_rows": (4, 8), "reach": (1, 2)}
 REACH = 3  # a reach room's agent stands 1 to REACH steps from the doorstep
 
 
