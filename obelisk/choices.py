@@ -38,6 +38,7 @@ FRESH_KINDS = (
     "orchard_room_angel_twins",
     "orchard_room_open_angel_twins",
     "orchard_strip_room_angel_twins",
+    "strip_room_twins",
 )
 ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or the most likely
 BINARISATIONS = ("threshold", "sample", "counts", "moves")  # D's output to bits (worldmodel.binarise)

@@ -61,3 +61,26 @@ def test_fruit_for_angels_keeps_the_familys_walls_and_leaves_nothing_but_fruit_t
     assert len(probe) == len(family) and all(walls(p.rows) == walls(m.task.rows) for p, m in zip(probe, family))
     assert all(C.ANGEL not in sum(t.rows, ()) and C.ZOMBIE not in sum(t.rows, ()) for t in probe)
     assert all(C.TREE in sum(t.rows, ()) for t in probe)
+
+
+def test_experiment_strip_room_twins_is_zero_shot_with_every_slot_a_strip_room_a_quarter_poison():
+    from obelisk.curriculum import TaskPool
+
+    from conftest import compose_config
+
+    base, strips = (
+        compose_config("run_dir=unused", f"experiment={e}") for e in ("zero_shot", "research/strip_room_twins")
+    )
+    pool = TaskPool(**{k: v for k, v in strips.curriculum.items() if k != "_target_"}, seed=0)
+    poison = 0
+    for _ in range(10):
+        pool.refresh()
+        assert violations(pool.tasks) == [] and len(pool.tasks) == 20
+        assert all(C.DIGGABLE in sum(t.rows, ()) and walls(t.rows) not in benchmark_walls() for t in pool.tasks)
+        poison += sum(t.fruit_scale == -1.0 for t in pool.tasks)
+    assert 20 <= poison <= 80  # a quarter of 200 rooms, give or take
+    changed = {"keep_starting": 0, "fresh_tasks": 20, "fresh_kind": "strip_room_twins", "room_poison": 0.25}
+    assert {k: strips.curriculum[k] for k in changed} == changed
+    for key, value in changed.items():
+        base.curriculum[key] = value
+    assert strips == base  # nothing else differs

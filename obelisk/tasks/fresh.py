@@ -21,7 +21,7 @@ import torch
 from obelisk.choices import FRESH_KINDS, ROOM_FRESH_KINDS
 from obelisk.tasks.angel_rooms import CURSE, orchard_room_angel_twins
 from obelisk.tasks.generate import random_tasks
-from obelisk.tasks.orchards import orchard_room_twins, orchard_twins
+from obelisk.tasks.orchards import orchard_room_twins, orchard_twins, strip_room_twins
 from obelisk.tasks.rooms import fruit_rooms
 from obelisk.tasks.task import Task
 
@@ -34,7 +34,7 @@ class FreshDraw:
         kind: what the slots draw (``obelisk.choices.FRESH_KINDS``).
         fresh_rooms: the probability that a random task has rooms (``random``).
         room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins`` and
-            the three angel-room kinds).
+            ``strip_room_twins`` and the three angel-room kinds).
         room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins``,
             ``orchard_room_open_angel_twins``, ``orchard_strip_room_angel_twins``).
         room_curse_scale: a cursed angel room's ``Task.angel_kill_scale``, below 0: its kills cost.
@@ -81,6 +81,7 @@ DRAWS: dict[str, Draw] = {
     "orchard_room_open_angel_twins": lambda draw, n, generator, guarded: orchard_room_angel_twins(
         n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, opened=True
     ),
+    "strip_room_twins": lambda draw, n, generator, guarded: strip_room_twins(n, generator, draw.room_poison),
     "orchard_strip_room_angel_twins": lambda draw, n, generator, guarded: orchard_room_angel_twins(
         n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, room_kind="strip"
     ),

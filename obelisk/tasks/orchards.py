@@ -10,7 +10,9 @@ several maps. Fruit trees and stone only; none is built from a test, benchmark o
 imagined taste says whether to eat (``curriculum.fresh_kind=orchard_twins``). ``room_twin`` does the
 same for a fruit room of ``obelisk.tasks.rooms``, whose trees are reached only by digging in, so that
 the taste is had only by acting through a door; ``orchard_room_twins`` draws half of each
-(``curriculum.fresh_kind=orchard_room_twins``).
+(``curriculum.fresh_kind=orchard_room_twins``). ``strip_room_twins`` draws every slot a strip room of
+``obelisk.tasks.strips`` so twinned (``curriculum.fresh_kind=strip_room_twins``): rooms behind a wall
+across the map, as on the angels family's maps, and nothing else in the pool.
 
 >>> twins = orchard_twins(4, torch.Generator().manual_seed(0))
 >>> [t.name for t in twins], sorted({t.fruit_scale for t in twins})
@@ -18,6 +20,9 @@ the taste is had only by acting through a door; ``orchard_room_twins`` draws hal
 >>> mixed = orchard_room_twins(4, torch.Generator().manual_seed(0))
 >>> [t.name for t in mixed], [any(C.DIGGABLE in row for row in t.rows) for t in mixed]
 (['orchard0', 'orchard1', 'room2', 'room3'], [False, False, True, True])
+>>> strips = strip_room_twins(40, torch.Generator().manual_seed(0))
+>>> strips[0].name, sorted({t.fruit_scale for t in strips}), all(C.DIGGABLE in sum(t.rows, ()) for t in strips)
+('room0', [-1.0, 1.0], True)
 """
 
 from dataclasses import replace
@@ -108,3 +113,8 @@ def orchard_room_twins(n: int, generator: torch.Generator, room_poison: float = 
     half = n // 2
     orchards = orchard_twins(half, generator)
     return orchards + [room_twin(generator, f"room{i}", p_poison=room_poison) for i in range(half, n)]
+
+
+def strip_room_twins(n: int, generator: torch.Generator, room_poison: float = 0.5) -> list[Task]:
+    """``n`` strip rooms (``room<i>``, ``obelisk.tasks.strips``), each a poison with probability ``room_poison``."""
+    return [room_twin(generator, f"room{i}", "strip", room_poison) for i in range(n)]
