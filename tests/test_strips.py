@@ -84,3 +84,23 @@ def test_experiment_strip_room_twins_is_zero_shot_with_every_slot_a_strip_room_a
     for key, value in changed.items():
         base.curriculum[key] = value
     assert strips == base  # nothing else differs
+
+
+def test_experiment_strip_room_twins_half_keeps_the_papers_ten_beside_ten_strip_rooms():
+    from obelisk.curriculum import TaskPool
+    from obelisk.tasks.library import DEFAULT_STARTING
+
+    from conftest import compose_config
+
+    whole, half = (
+        compose_config("run_dir=unused", f"experiment=research/{e}")
+        for e in ("strip_room_twins", "strip_room_twins_half")
+    )
+    pool = TaskPool(**{k: v for k, v in half.curriculum.items() if k != "_target_"}, seed=0)
+    for _ in range(5):
+        pool.refresh()
+        assert [t.name for t in pool.tasks[:10]] == list(DEFAULT_STARTING)
+        assert all(C.DIGGABLE in sum(t.rows, ()) and walls(t.rows) not in benchmark_walls() for t in pool.tasks[10:])
+    assert (half.curriculum.keep_starting, half.curriculum.fresh_tasks) == (10, 10)
+    half.curriculum.keep_starting, half.curriculum.fresh_tasks = 0, 20
+    assert half == whole  # nothing else differs
