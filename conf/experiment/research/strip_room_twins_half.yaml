@@ -2,9 +2,9 @@
 # experiment=research/strip_room_twins with ten of the pool's twenty slots new strip rooms every episode and
 # the other ten the paper's ten starting tasks, kept (curriculum.fresh_tasks=10, keep_starting=10). With
 # strip rooms in every slot the shipped agent found no fruit behind their walls, and its policy went to
-# uniform within 100 episodes (docs/results.md, section "Strip rooms in every slot"): its critic, which
-# expects the starting tasks' rewards, made every action it took look worse than expected. Here the
-# starting tasks keep paying what the critic expects, so the question is whether digging behind a wall
+# uniform within 100 episodes (docs/results.md, section "Strip rooms in every slot"): with no fruit found,
+# the entropy bonus was the one steady pull on it. Here the starting tasks keep paying, and keep the
+# skills the test task needs, so the question is whether digging behind a wall
 # across the map is learnt beside the paper's skills, and what it then does on the angels family and the
 # test task, where those skills meet. Not test-derived: the paper's ten starting tasks and strip rooms, no
 # strip room with a benchmark layout's or the test map's walls (tests/test_strips.py).
