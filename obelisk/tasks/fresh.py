@@ -81,8 +81,8 @@ DRAWS: dict[str, Draw] = {
     "orchard_room_open_angel_twins": lambda draw, n, generator, guarded: orchard_room_angel_twins(
         n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, opened=True
     ),
-    "strip_room_twins": lambda draw, n, generator, guarded: strip_room_twins(n, generator, draw.room_poison),
     "orchard_strip_room_angel_twins": lambda draw, n, generator, guarded: orchard_room_angel_twins(
         n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, room_kind="strip"
     ),
+    "strip_room_twins": lambda draw, n, generator, guarded: strip_room_twins(n, generator, draw.room_poison),
 }
