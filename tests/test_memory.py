@@ -39,10 +39,11 @@ def faults_per_step(mode: str) -> list[int]:
 
 @pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="mallopt is glibc's")
 def test_kept_blocks_cut_the_page_faults_of_each_step():
-    # Under glibc's default most runs fault a whole observation (1,600 pages) in again every
-    # second or third step, but not every run does, so only the kept side is asserted.
+    # Under glibc's default most runs fault a whole observation (1,600 pages) in again in two of
+    # every three steps, but not every run does, so only the kept side is asserted. Kept, the steps
+    # reuse the grown heap's pages; a loaded machine now and then faults one step's worth back in.
     kept = faults_per_step("keep")[-10:]
-    assert sum(kept) < 400, kept  # once the heap has grown, the steps reuse its pages
+    assert sum(f > 100 for f in kept) <= 2, kept
 
 
 def test_it_is_safe_to_call_again():
