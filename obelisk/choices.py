@@ -23,7 +23,8 @@ BASELINES = ("first_trial", "blank")  # a task's score: last trial minus this (o
 # (obelisk.tasks.rooms), open fruit maps each fruit or poison at even odds, or half of those and half
 # doorstep rooms so twinned (obelisk.tasks.orchards), or thirds of orchards, doorstep rooms and angel rooms
 # (obelisk.tasks.angel_rooms), behind pickable doors or with their doors taken away, or with strip rooms
-# (rooms behind a wall across the map, obelisk.tasks.strips) for the doorstep rooms
+# (rooms behind a wall across the map, obelisk.tasks.strips) for the doorstep rooms, or half orchards and
+# half strip rooms entered from the fruit room's doorstep, or strip rooms alone
 ROOM_FRESH_KINDS = {
     "fruit_rooms": "one_door",
     "porous_rooms": "porous",
@@ -38,6 +39,7 @@ FRESH_KINDS = (
     "orchard_room_angel_twins",
     "orchard_room_open_angel_twins",
     "orchard_strip_room_angel_twins",
+    "orchard_doorstep_strip_twins",
     "strip_room_twins",
 )
 ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or the most likely

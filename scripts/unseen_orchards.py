@@ -19,14 +19,15 @@ training run's: the probe refuses the seed the agent's manifest names (``tests/t
 checks seeds 0 and 2 against ``--map-seed 1``).
 
 ``--kind`` draws fruit rooms of ``obelisk.tasks.rooms`` instead (``doorstep``, ``porous``, ``one_door`` or
-``reach``), or strip rooms of ``obelisk.tasks.strips`` (``strip``: rooms behind a wall across the map),
+``reach``), or strip rooms of ``obelisk.tasks.strips`` (``strip``: rooms behind a wall across the map;
+``doorstep_strip``: the same with the agent on the fruit room's doorstep),
 each played as both twins in the same way: their trees are reached only by digging in, so the taste is
 had only by acting through a door. Rooms have few layouts, so a room probe's maps are mostly layouts an
 agent trained on ``curriculum.fresh_kind=orchard_room_twins`` has drawn; what it never saw is which twin
 a map is, and each is played as both.
 
     python scripts/unseen_orchards.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] \
-        [--kind doorstep|reach|strip]
+        [--kind doorstep|reach|strip|doorstep_strip]
 """
 
 import argparse
@@ -54,8 +55,12 @@ TWINS = {"fruit": 1.0, "poison": -1.0}
 IMAGINED_WORTHS = (1.0, 0.0, -1.0)  # a fruit's worth inside the imagination, in the causal test
 
 
-KINDS = ("orchard", *(kind for kind in ROOM_KINDS if kind != "door_rows"), "strip")
-DRAWN = {"orchard": orchard_twins, "strip": strip_rooms}  # the kinds not drawn by fruit_rooms
+KINDS = ("orchard", *(kind for kind in ROOM_KINDS if kind != "door_rows"), "strip", "doorstep_strip")
+DRAWN = {  # the kinds not drawn by fruit_rooms
+    "orchard": orchard_twins,
+    "strip": strip_rooms,
+    "doorstep_strip": lambda n, generator: strip_rooms(n, generator, start="doorstep"),
+}
 
 
 def maps(n: int, seed: int, twin: str, kind: str = "orchard") -> list[Task]:

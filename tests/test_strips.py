@@ -48,6 +48,33 @@ def test_a_strip_room_walls_its_fruit_in_behind_a_door_and_puts_the_agent_one_to
     assert room.elements() == {"agent", "stone", "diggable", "fruit_tree", "killer"} and violations([room]) == []
 
 
+def _doors_of_the_fruit_room(rows) -> set:
+    trees = {(r, c) for r, row in enumerate(rows) for c, v in enumerate(row) if v == C.TREE}
+    doors = {(r, c) for r, row in enumerate(rows) for c, v in enumerate(row) if v == C.DIGGABLE}
+    return {(r, c) for r, c in doors if {(r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)} & trees}
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_a_doorstep_strip_room_puts_the_agent_beside_the_fruit_rooms_door_its_killers_beside_it(seed):
+    rooms = strip_rooms(20, torch.Generator().manual_seed(seed), start="doorstep")
+    for room in rooms:
+        ((r, c),) = [(r, c) for r, row in enumerate(room.rows) for c, v in enumerate(row) if v == C.AGENT]
+        assert {(r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)} & _doors_of_the_fruit_room(room.rows)
+        killers = [(kr, kc) for kr, row in enumerate(room.rows) for kc, v in enumerate(row) if v == C.KILLER]
+        assert killers and all(abs(kr - r) + abs(kc - c) == 1 for kr, kc in killers)
+        trees = {(r, c) for r, row in enumerate(room.rows) for c, v in enumerate(row) if v == C.TREE}
+        assert any(trees == region for region in _rooms_behind(room.rows))  # one room, all fruit, closed off
+        assert walls(room.rows) not in benchmark_walls() and violations([room]) == []
+
+
+def test_a_strip_rooms_start_is_checked_and_the_reach_draw_is_kept():
+    with pytest.raises(ValueError, match="start='door' is unknown; choose from reach, doorstep"):
+        strip_room(torch.Generator().manual_seed(0), "strip0", start="door")
+    reach = strip_rooms(30, torch.Generator().manual_seed(0))
+    assert reach == strip_rooms(30, torch.Generator().manual_seed(0), start="reach")
+    assert {_steps_to_doorstep(t.rows) for t in reach} == {1, 2, 3}
+
+
 def test_no_strip_room_has_a_benchmark_maps_walls_in_any_symmetry():
     test_walls = walls(FAMILIES["angels"].split("test")[0].task.rows)
     assert {symmetry(test_walls, s) for s in range(8)} <= benchmark_walls()  # the screen holds the families'
@@ -104,3 +131,24 @@ def test_experiment_strip_room_twins_half_keeps_the_papers_ten_beside_ten_strip_
     assert (half.curriculum.keep_starting, half.curriculum.fresh_tasks) == (10, 10)
     half.curriculum.keep_starting, half.curriculum.fresh_tasks = 0, 20
     assert half == whole  # nothing else differs
+
+
+def test_experiment_orchard_doorstep_strip_twins_is_mostly_fruit_with_doorstep_strip_rooms_for_its_rooms():
+    from obelisk.curriculum import TaskPool
+
+    from conftest import compose_config
+
+    corner, strip = (
+        compose_config("run_dir=unused", f"experiment=research/{e}")
+        for e in ("orchard_room_twins_mostly_fruit", "orchard_doorstep_strip_twins")
+    )
+    pool = TaskPool(**{k: v for k, v in strip.curriculum.items() if k != "_target_"}, seed=0)
+    for _ in range(5):
+        pool.refresh()
+        orchards, rooms = pool.tasks[:10], pool.tasks[10:]
+        assert len(pool.tasks) == 20 and violations(pool.tasks) == []
+        assert all(C.DIGGABLE not in sum(t.rows, ()) for t in orchards)
+        assert all(_steps_to_doorstep(t.rows) == 0 and walls(t.rows) not in benchmark_walls() for t in rooms)
+    assert strip.curriculum.fresh_kind == "orchard_doorstep_strip_twins"
+    strip.curriculum.fresh_kind = corner.curriculum.fresh_kind
+    assert strip == corner  # nothing else differs

@@ -13,6 +13,8 @@ the taste is had only by acting through a door; ``orchard_room_twins`` draws hal
 (``curriculum.fresh_kind=orchard_room_twins``). ``strip_room_twins`` draws every slot a strip room of
 ``obelisk.tasks.strips`` so twinned (``curriculum.fresh_kind=strip_room_twins``): rooms behind a wall
 across the map, as on the angels family's maps, and nothing else in the pool.
+``curriculum.fresh_kind=orchard_doorstep_strip_twins`` draws half orchards and half strip rooms whose
+agent stands on the fruit room's doorstep, as ``orchard_room_twins`` does with corner rooms.
 
 >>> twins = orchard_twins(4, torch.Generator().manual_seed(0))
 >>> [t.name for t in twins], sorted({t.fruit_scale for t in twins})
@@ -95,10 +97,16 @@ def _fruit_or_poison(task: Task, generator: torch.Generator, p_poison: float = 0
     return replace(task, fruit_scale=-1.0 if poison else 1.0)
 
 
+STRIP_STARTS = {"strip": "reach", "doorstep_strip": "doorstep"}  # room kinds of obelisk.tasks.strips
+
+
 def room_twin(generator: torch.Generator, name: str, kind: str = "doorstep", p_poison: float = 0.5) -> Task:
-    """One fruit room of ``kind`` (``obelisk.tasks.rooms.ROOM_KINDS``, or ``strip``: ``obelisk.tasks.strips``),
-    its fruit a poison with probability ``p_poison``."""
-    room = strip_room(generator, name) if kind == "strip" else fruit_room(generator, name, kind)
+    """One fruit room of ``kind`` (``obelisk.tasks.rooms.ROOM_KINDS``, or ``STRIP_STARTS``' strip rooms of
+    ``obelisk.tasks.strips``), its fruit a poison with probability ``p_poison``."""
+    if kind in STRIP_STARTS:
+        room = strip_room(generator, name, STRIP_STARTS[kind])
+    else:
+        room = fruit_room(generator, name, kind)
     return _fruit_or_poison(room, generator, p_poison)
 
 
@@ -107,12 +115,15 @@ def orchard_twins(n: int, generator: torch.Generator, prefix: str = "orchard") -
     return [orchard_twin(generator, f"{prefix}{i}") for i in range(n)]
 
 
-def orchard_room_twins(n: int, generator: torch.Generator, room_poison: float = 0.5) -> list[Task]:
+def orchard_room_twins(
+    n: int, generator: torch.Generator, room_poison: float = 0.5, room_kind: str = "doorstep"
+) -> list[Task]:
     """``n`` drawn twins: the first half orchards (``orchard<i>``, fruit or poison at even odds), the rest
-    doorstep rooms (``room<i>``), each a poison with probability ``room_poison``."""
+    rooms of ``room_kind`` (``room<i>``, doorstep rooms by default), each a poison with probability
+    ``room_poison``."""
     half = n // 2
     orchards = orchard_twins(half, generator)
-    return orchards + [room_twin(generator, f"room{i}", p_poison=room_poison) for i in range(half, n)]
+    return orchards + [room_twin(generator, f"room{i}", room_kind, room_poison) for i in range(half, n)]
 
 
 def strip_room_twins(n: int, generator: torch.Generator, room_poison: float = 0.5) -> list[Task]:

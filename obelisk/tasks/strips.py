@@ -6,11 +6,12 @@ corner rooms (``obelisk.tasks.rooms``) from as far seldom dig there, even with f
 the angels and no zombie (``scripts/fruit_for_angels.py``, on the validation split;
 ``docs/results.md``). ``strip_room`` draws such walls on maps of their own: one to three rows behind a
 wall along an edge, split into one to three rooms by stone columns, each room with one diggable door;
-one room full of fruit trees, the others empty; the agent one to three steps from a door's doorstep, one
-or two killers beside it; then one of the 8 symmetries of the square. A draw whose walls are a benchmark
-layout's or the paper's test map's, in any symmetry, is drawn again, so no strip room is a benchmark map
-with its elements swapped. Agent, stone, diggable, killer and fruit tree only: ``dig_to_trees``'s
-elements, no family's combination.
+one room full of fruit trees, the others empty; the agent one to three steps from a door's doorstep
+(``start="reach"``) or on the fruit room's doorstep itself (``start="doorstep"``, as on
+``obelisk.tasks.rooms``' doorstep rooms), one or two killers beside it; then one of the 8 symmetries of
+the square. A draw whose walls are a benchmark layout's or the paper's test map's, in any symmetry, is
+drawn again, so no strip room is a benchmark map with its elements swapped. Agent, stone, diggable,
+killer and fruit tree only: ``dig_to_trees``'s elements, no family's combination.
 
 >>> room = strip_room(torch.Generator().manual_seed(0), "strip0")
 >>> sorted(room.elements())
@@ -31,6 +32,7 @@ from obelisk.tasks.rooms import beside, pick, steps_from_doorstep
 from obelisk.tasks.task import Task
 
 DEPTH, ROOMS, KILLERS = (1, 3), (1, 3), (1, 2)  # the fewest and most rows behind the wall, rooms, killers
+STARTS = ("reach", "doorstep")  # the agent 1 to 3 steps from a doorstep, or on the fruit room's
 WALLS = {C.STONE: "#", C.DIGGABLE: "D", C.PICKABLE: "P"}
 
 
@@ -61,7 +63,7 @@ def _between(low_high: tuple[int, int], generator: torch.Generator) -> int:
     return low + int(torch.randint(high - low + 1, (1,), generator=generator))
 
 
-def _draw(generator: torch.Generator) -> torch.Tensor:
+def _draw(generator: torch.Generator, start: str) -> torch.Tensor:
     """One strip map along the top edge, as a ``[9, 9]`` grid, before its symmetry."""
     grid = torch.zeros(C.SIZE, C.SIZE, dtype=torch.uint8)
     depth, n_rooms = _between(DEPTH, generator), _between(ROOMS, generator)
@@ -71,31 +73,42 @@ def _draw(generator: torch.Generator) -> torch.Tensor:
         grid[:depth, cut] = C.STONE
     spans = [(lo, hi) for lo, hi in zip([0] + [c + 1 for c in cuts], cuts + [C.SIZE]) if hi > lo]
     fruit = int(torch.randint(len(spans), (1,), generator=generator))
+    fruit_door = torch.zeros(C.SIZE, C.SIZE, dtype=torch.bool)
     for k, (lo, hi) in enumerate(spans):
-        grid[depth, lo + int(torch.randint(hi - lo, (1,), generator=generator))] = C.DIGGABLE
+        column = lo + int(torch.randint(hi - lo, (1,), generator=generator))
+        grid[depth, column] = C.DIGGABLE
         if k == fruit:
             grid[:depth, lo:hi] = C.TREE
+            fruit_door[depth, column] = True
     flat, door = grid.view(-1), (grid == C.DIGGABLE).view(-1)
     outside = torch.zeros(C.SIZE, C.SIZE, dtype=torch.bool)
     outside[depth + 1 :] = True
-    flat[pick(steps_from_doorstep(outside.view(-1), door, generator), 1, generator)] = C.AGENT
-    flat[
-        pick(outside.view(-1) & beside(flat == C.AGENT) & (flat == C.EMPTY), _between(KILLERS, generator), generator)
-    ] = C.KILLER
+    outside = outside.view(-1)
+    if start == "doorstep":
+        cells = outside & beside(fruit_door.view(-1))
+    else:
+        cells = steps_from_doorstep(outside, door, generator)
+    flat[pick(cells, 1, generator)] = C.AGENT
+    killers = _between(KILLERS, generator)
+    flat[pick(outside & beside(flat == C.AGENT) & (flat == C.EMPTY), killers, generator)] = C.KILLER
     return grid
 
 
-def strip_room(generator: torch.Generator, name: str) -> Task:
-    """One strip-room map (see the module); deterministic given ``generator``."""
+def strip_room(generator: torch.Generator, name: str, start: str = "reach") -> Task:
+    """One strip-room map (see the module), the agent placed by ``start`` (``STARTS``); deterministic given
+    ``generator``."""
+    if start not in STARTS:
+        raise ValueError(f"strip room start={start!r} is unknown; choose from {', '.join(STARTS)}")
     while True:
-        grid = tuple(tuple(int(v) for v in row) for row in _draw(generator))
+        grid = tuple(tuple(int(v) for v in row) for row in _draw(generator, start))
         rows = symmetry(grid, int(torch.randint(8, (1,), generator=generator)))
         if walls(rows) not in benchmark_walls():
             return Task(rows, name=name)
 
 
-def strip_rooms(n: int, generator: torch.Generator, prefix: str = "strip") -> list[Task]:
-    """``n`` distinct strip rooms named ``f"{prefix}{i}"``; deterministic given ``generator``.
+def strip_rooms(n: int, generator: torch.Generator, prefix: str = "strip", start: str = "reach") -> list[Task]:
+    """``n`` distinct strip rooms named ``f"{prefix}{i}"``, the agent placed by ``start``; deterministic
+    given ``generator``.
 
     >>> rooms = strip_rooms(100, torch.Generator().manual_seed(1))
     >>> sorted({sum(row.count(C.DIGGABLE) for row in t.rows) for t in rooms})
@@ -103,7 +116,7 @@ def strip_rooms(n: int, generator: torch.Generator, prefix: str = "strip") -> li
     """
     tasks, seen = [], set()
     while len(tasks) < n:
-        task = strip_room(generator, f"{prefix}{len(tasks)}")
+        task = strip_room(generator, f"{prefix}{len(tasks)}", start)
         if task.rows not in seen:
             seen.add(task.rows)
             tasks.append(task)
