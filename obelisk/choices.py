@@ -24,7 +24,7 @@ BASELINES = ("first_trial", "blank")  # a task's score: last trial minus this (o
 # doorstep rooms so twinned (obelisk.tasks.orchards), or thirds of orchards, doorstep rooms and angel rooms
 # (obelisk.tasks.angel_rooms), behind pickable doors or with their doors taken away, or with strip rooms
 # (rooms behind a wall across the map, obelisk.tasks.strips) for the doorstep rooms, or half orchards and
-# half strip rooms entered from the fruit room's doorstep, or strip rooms alone
+# half strip rooms entered from the fruit room's doorstep (their front porous or not), or strip rooms alone
 ROOM_FRESH_KINDS = {
     "fruit_rooms": "one_door",
     "porous_rooms": "porous",
@@ -40,6 +40,7 @@ FRESH_KINDS = (
     "orchard_room_open_angel_twins",
     "orchard_strip_room_angel_twins",
     "orchard_doorstep_strip_twins",
+    "orchard_porous_strip_twins",
     "strip_room_twins",
 )
 ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or the most likely

@@ -20,14 +20,15 @@ checks seeds 0 and 2 against ``--map-seed 1``).
 
 ``--kind`` draws fruit rooms of ``obelisk.tasks.rooms`` instead (``doorstep``, ``porous``, ``one_door`` or
 ``reach``), or strip rooms of ``obelisk.tasks.strips`` (``strip``: rooms behind a wall across the map;
-``doorstep_strip``: the same with the agent on the fruit room's doorstep),
+``doorstep_strip``: the same with the agent on the fruit room's doorstep; ``porous_strip``: that with
+the fruit room's front diggable cell by cell at even odds),
 each played as both twins in the same way: their trees are reached only by digging in, so the taste is
 had only by acting through a door. Rooms have few layouts, so a room probe's maps are mostly layouts an
 agent trained on ``curriculum.fresh_kind=orchard_room_twins`` has drawn; what it never saw is which twin
 a map is, and each is played as both.
 
     python scripts/unseen_orchards.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] \
-        [--kind doorstep|reach|strip|doorstep_strip]
+        [--kind doorstep|reach|strip|doorstep_strip|porous_strip]
 """
 
 import argparse
@@ -47,7 +48,7 @@ from obelisk.env import GridWorldEnv  # noqa: E402
 from obelisk.episode import evaluate  # noqa: E402
 from obelisk.schema import ThinkingConfig  # noqa: E402
 from obelisk.tasks import Task, test_task  # noqa: E402
-from obelisk.tasks.orchards import orchard_twins  # noqa: E402
+from obelisk.tasks.orchards import STRIP_KINDS, orchard_twins  # noqa: E402
 from obelisk.tasks.rooms import ROOM_KINDS, fruit_rooms  # noqa: E402
 from obelisk.tasks.strips import strip_rooms  # noqa: E402
 
@@ -55,19 +56,19 @@ TWINS = {"fruit": 1.0, "poison": -1.0}
 IMAGINED_WORTHS = (1.0, 0.0, -1.0)  # a fruit's worth inside the imagination, in the causal test
 
 
-KINDS = ("orchard", *(kind for kind in ROOM_KINDS if kind != "door_rows"), "strip", "doorstep_strip")
-DRAWN = {  # the kinds not drawn by fruit_rooms
-    "orchard": orchard_twins,
-    "strip": strip_rooms,
-    "doorstep_strip": lambda n, generator: strip_rooms(n, generator, start="doorstep"),
-}
+KINDS = ("orchard", *(kind for kind in ROOM_KINDS if kind != "door_rows"), *STRIP_KINDS)
 
 
 def maps(n: int, seed: int, twin: str, kind: str = "orchard") -> list[Task]:
     """``n`` drawn orchards or fruit rooms of ``kind`` (deterministic given ``seed``), all as the ``twin``
     (fruit or poison)."""
     generator = torch.Generator().manual_seed(seed)
-    drawn = DRAWN[kind](n, generator) if kind in DRAWN else fruit_rooms(n, generator, kind=kind)
+    if kind == "orchard":
+        drawn = orchard_twins(n, generator)
+    elif kind in STRIP_KINDS:
+        drawn = strip_rooms(n, generator, "strip", *STRIP_KINDS[kind])
+    else:
+        drawn = fruit_rooms(n, generator, kind=kind)
     return [dataclasses.replace(t, fruit_scale=TWINS[twin], name=f"{t.name}/{twin}") for t in drawn]
 
 

@@ -67,6 +67,23 @@ def test_a_doorstep_strip_room_puts_the_agent_beside_the_fruit_rooms_door_its_ki
         assert walls(room.rows) not in benchmark_walls() and violations([room]) == []
 
 
+def test_a_porous_strip_rooms_fruit_room_has_a_front_of_doors_the_rest_of_the_wall_stone():
+    rooms = strip_rooms(40, torch.Generator().manual_seed(0), start="doorstep", porous=True)
+    plain = strip_rooms(40, torch.Generator().manual_seed(0), start="doorstep")
+    doors = [len(_doors_of_the_fruit_room(t.rows)) for t in rooms]
+    assert min(doors) >= 1 and max(doors) >= 3 and all(len(_doors_of_the_fruit_room(t.rows)) == 1 for t in plain)
+    for room in rooms:
+        ((r, c),) = [(r, c) for r, row in enumerate(room.rows) for c, v in enumerate(row) if v == C.AGENT]
+        assert {(r + 1, c), (r - 1, c), (r, c + 1), (r, c - 1)} & _doors_of_the_fruit_room(room.rows)
+        empty_rooms = [
+            region for region in _rooms_behind(room.rows) if C.TREE not in {room.rows[a][b] for a, b in region}
+        ]
+        for region in empty_rooms:  # every other room keeps its one door
+            around = {(a + da, b + db) for a, b in region for da, db in ((1, 0), (-1, 0), (0, 1), (0, -1))}
+            assert sum(room.rows[a][b] == C.DIGGABLE for a, b in around if 0 <= a < C.SIZE and 0 <= b < C.SIZE) == 1
+        assert walls(room.rows) not in benchmark_walls() and violations([room]) == []
+
+
 def test_a_strip_rooms_start_is_checked_and_the_reach_draw_is_kept():
     with pytest.raises(ValueError, match="start='door' is unknown; choose from reach, doorstep"):
         strip_room(torch.Generator().manual_seed(0), "strip0", start="door")
@@ -152,3 +169,15 @@ def test_experiment_orchard_doorstep_strip_twins_is_mostly_fruit_with_doorstep_s
     assert strip.curriculum.fresh_kind == "orchard_doorstep_strip_twins"
     strip.curriculum.fresh_kind = corner.curriculum.fresh_kind
     assert strip == corner  # nothing else differs
+
+
+def test_experiment_orchard_porous_strip_twins_differs_from_the_doorstep_strip_recipe_in_its_kind_alone():
+    from conftest import compose_config
+
+    plain, porous = (
+        compose_config("run_dir=unused", f"experiment=research/{e}")
+        for e in ("orchard_doorstep_strip_twins", "orchard_porous_strip_twins")
+    )
+    assert porous.curriculum.fresh_kind == "orchard_porous_strip_twins"
+    porous.curriculum.fresh_kind = plain.curriculum.fresh_kind
+    assert porous == plain  # nothing else differs

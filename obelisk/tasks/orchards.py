@@ -14,7 +14,8 @@ the taste is had only by acting through a door; ``orchard_room_twins`` draws hal
 ``obelisk.tasks.strips`` so twinned (``curriculum.fresh_kind=strip_room_twins``): rooms behind a wall
 across the map, as on the angels family's maps, and nothing else in the pool.
 ``curriculum.fresh_kind=orchard_doorstep_strip_twins`` draws half orchards and half strip rooms whose
-agent stands on the fruit room's doorstep, as ``orchard_room_twins`` does with corner rooms.
+agent stands on the fruit room's doorstep, as ``orchard_room_twins`` does with corner rooms;
+``orchard_porous_strip_twins`` the same with the fruit room's front diggable cell by cell at even odds.
 
 >>> twins = orchard_twins(4, torch.Generator().manual_seed(0))
 >>> [t.name for t in twins], sorted({t.fruit_scale for t in twins})
@@ -97,14 +98,15 @@ def _fruit_or_poison(task: Task, generator: torch.Generator, p_poison: float = 0
     return replace(task, fruit_scale=-1.0 if poison else 1.0)
 
 
-STRIP_STARTS = {"strip": "reach", "doorstep_strip": "doorstep"}  # room kinds of obelisk.tasks.strips
+# Room kinds of obelisk.tasks.strips: the agent's start, and whether the fruit room's front is porous.
+STRIP_KINDS = {"strip": ("reach", False), "doorstep_strip": ("doorstep", False), "porous_strip": ("doorstep", True)}
 
 
 def room_twin(generator: torch.Generator, name: str, kind: str = "doorstep", p_poison: float = 0.5) -> Task:
-    """One fruit room of ``kind`` (``obelisk.tasks.rooms.ROOM_KINDS``, or ``STRIP_STARTS``' strip rooms of
+    """One fruit room of ``kind`` (``obelisk.tasks.rooms.ROOM_KINDS``, or ``STRIP_KINDS``' strip rooms of
     ``obelisk.tasks.strips``), its fruit a poison with probability ``p_poison``."""
-    if kind in STRIP_STARTS:
-        room = strip_room(generator, name, STRIP_STARTS[kind])
+    if kind in STRIP_KINDS:
+        room = strip_room(generator, name, *STRIP_KINDS[kind])
     else:
         room = fruit_room(generator, name, kind)
     return _fruit_or_poison(room, generator, p_poison)

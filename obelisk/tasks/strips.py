@@ -9,9 +9,11 @@ wall along an edge, split into one to three rooms by stone columns, each room wi
 one room full of fruit trees, the others empty; the agent one to three steps from a door's doorstep
 (``start="reach"``) or on the fruit room's doorstep itself (``start="doorstep"``, as on
 ``obelisk.tasks.rooms``' doorstep rooms), one or two killers beside it; then one of the 8 symmetries of
-the square. A draw whose walls are a benchmark layout's or the paper's test map's, in any symmetry, is
-drawn again, so no strip room is a benchmark map with its elements swapped. Agent, stone, diggable,
-killer and fruit tree only: ``dig_to_trees``'s elements, no family's combination.
+the square. ``porous=True`` makes the fruit room's front diggable cell by cell at even odds, as
+``obelisk.tasks.rooms``' porous rooms, the rest of the wall stone. A draw whose walls are a benchmark
+layout's or the paper's test map's, in any symmetry, is drawn again, so no strip room is a benchmark map
+with its elements swapped. Agent, stone, diggable, killer and fruit tree only: ``dig_to_trees``'s
+elements, no family's combination.
 
 >>> room = strip_room(torch.Generator().manual_seed(0), "strip0")
 >>> sorted(room.elements())
@@ -63,7 +65,7 @@ def _between(low_high: tuple[int, int], generator: torch.Generator) -> int:
     return low + int(torch.randint(high - low + 1, (1,), generator=generator))
 
 
-def _draw(generator: torch.Generator, start: str) -> torch.Tensor:
+def _draw(generator: torch.Generator, start: str, porous: bool) -> torch.Tensor:
     """One strip map along the top edge, as a ``[9, 9]`` grid, before its symmetry."""
     grid = torch.zeros(C.SIZE, C.SIZE, dtype=torch.uint8)
     depth, n_rooms = _between(DEPTH, generator), _between(ROOMS, generator)
@@ -80,6 +82,11 @@ def _draw(generator: torch.Generator, start: str) -> torch.Tensor:
         if k == fruit:
             grid[:depth, lo:hi] = C.TREE
             fruit_door[depth, column] = True
+    if porous:  # the fruit room's front diggable cell by cell at even odds, as obelisk.tasks.rooms' porous rooms
+        lo, hi = spans[fruit]
+        front = grid[depth, lo:hi]
+        front[(torch.rand(hi - lo, generator=generator) < 0.5) & (front == C.STONE)] = C.DIGGABLE
+        fruit_door[depth, lo:hi] = front == C.DIGGABLE
     flat, door = grid.view(-1), (grid == C.DIGGABLE).view(-1)
     outside = torch.zeros(C.SIZE, C.SIZE, dtype=torch.bool)
     outside[depth + 1 :] = True
@@ -94,21 +101,24 @@ def _draw(generator: torch.Generator, start: str) -> torch.Tensor:
     return grid
 
 
-def strip_room(generator: torch.Generator, name: str, start: str = "reach") -> Task:
-    """One strip-room map (see the module), the agent placed by ``start`` (``STARTS``); deterministic given
+def strip_room(generator: torch.Generator, name: str, start: str = "reach", porous: bool = False) -> Task:
+    """One strip-room map (see the module), the agent placed by ``start`` (``STARTS``); ``porous``: the fruit
+    room's front is diggable cell by cell at even odds, not through one door. Deterministic given
     ``generator``."""
     if start not in STARTS:
         raise ValueError(f"strip room start={start!r} is unknown; choose from {', '.join(STARTS)}")
     while True:
-        grid = tuple(tuple(int(v) for v in row) for row in _draw(generator, start))
+        grid = tuple(tuple(int(v) for v in row) for row in _draw(generator, start, porous))
         rows = symmetry(grid, int(torch.randint(8, (1,), generator=generator)))
         if walls(rows) not in benchmark_walls():
             return Task(rows, name=name)
 
 
-def strip_rooms(n: int, generator: torch.Generator, prefix: str = "strip", start: str = "reach") -> list[Task]:
-    """``n`` distinct strip rooms named ``f"{prefix}{i}"``, the agent placed by ``start``; deterministic
-    given ``generator``.
+def strip_rooms(
+    n: int, generator: torch.Generator, prefix: str = "strip", start: str = "reach", porous: bool = False
+) -> list[Task]:
+    """``n`` distinct strip rooms named ``f"{prefix}{i}"``, drawn by ``strip_room``'s ``start`` and
+    ``porous``; deterministic given ``generator``.
 
     >>> rooms = strip_rooms(100, torch.Generator().manual_seed(1))
     >>> sorted({sum(row.count(C.DIGGABLE) for row in t.rows) for t in rooms})
@@ -116,7 +126,7 @@ def strip_rooms(n: int, generator: torch.Generator, prefix: str = "strip", start
     """
     tasks, seen = [], set()
     while len(tasks) < n:
-        task = strip_room(generator, f"{prefix}{len(tasks)}", start)
+        task = strip_room(generator, f"{prefix}{len(tasks)}", start, porous)
         if task.rows not in seen:
             seen.add(task.rows)
             tasks.append(task)
