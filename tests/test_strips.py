@@ -107,15 +107,19 @@ def test_fruit_for_angels_keeps_the_familys_walls_and_leaves_nothing_but_fruit_t
     assert all(C.TREE in sum(t.rows, ()) for t in probe)
 
 
-def test_experiment_strip_room_twins_is_zero_shot_with_every_slot_a_strip_room_a_quarter_poison():
+def _recipes_and_pool(*experiments: str):
+    """The composed configs of ``experiments``, and a training pool (seed 0) of the last."""
     from obelisk.curriculum import TaskPool
 
     from conftest import compose_config
 
-    base, strips = (
-        compose_config("run_dir=unused", f"experiment={e}") for e in ("zero_shot", "research/strip_room_twins")
-    )
-    pool = TaskPool(**{k: v for k, v in strips.curriculum.items() if k != "_target_"}, seed=0)
+    configs = [compose_config("run_dir=unused", f"experiment={e}") for e in experiments]
+    pool = TaskPool(**{k: v for k, v in configs[-1].curriculum.items() if k != "_target_"}, seed=0)
+    return configs, pool
+
+
+def test_experiment_strip_room_twins_is_zero_shot_with_every_slot_a_strip_room_a_quarter_poison():
+    (base, strips), pool = _recipes_and_pool("zero_shot", "research/strip_room_twins")
     poison = 0
     for _ in range(10):
         pool.refresh()
@@ -131,16 +135,9 @@ def test_experiment_strip_room_twins_is_zero_shot_with_every_slot_a_strip_room_a
 
 
 def test_experiment_strip_room_twins_half_keeps_the_papers_ten_beside_ten_strip_rooms():
-    from obelisk.curriculum import TaskPool
     from obelisk.tasks.library import DEFAULT_STARTING
 
-    from conftest import compose_config
-
-    whole, half = (
-        compose_config("run_dir=unused", f"experiment=research/{e}")
-        for e in ("strip_room_twins", "strip_room_twins_half")
-    )
-    pool = TaskPool(**{k: v for k, v in half.curriculum.items() if k != "_target_"}, seed=0)
+    (whole, half), pool = _recipes_and_pool("research/strip_room_twins", "research/strip_room_twins_half")
     for _ in range(5):
         pool.refresh()
         assert [t.name for t in pool.tasks[:10]] == list(DEFAULT_STARTING)
@@ -151,15 +148,9 @@ def test_experiment_strip_room_twins_half_keeps_the_papers_ten_beside_ten_strip_
 
 
 def test_experiment_orchard_doorstep_strip_twins_is_mostly_fruit_with_doorstep_strip_rooms_for_its_rooms():
-    from obelisk.curriculum import TaskPool
-
-    from conftest import compose_config
-
-    corner, strip = (
-        compose_config("run_dir=unused", f"experiment=research/{e}")
-        for e in ("orchard_room_twins_mostly_fruit", "orchard_doorstep_strip_twins")
+    (corner, strip), pool = _recipes_and_pool(
+        "research/orchard_room_twins_mostly_fruit", "research/orchard_doorstep_strip_twins"
     )
-    pool = TaskPool(**{k: v for k, v in strip.curriculum.items() if k != "_target_"}, seed=0)
     for _ in range(5):
         pool.refresh()
         orchards, rooms = pool.tasks[:10], pool.tasks[10:]
@@ -172,12 +163,12 @@ def test_experiment_orchard_doorstep_strip_twins_is_mostly_fruit_with_doorstep_s
 
 
 def test_experiment_orchard_porous_strip_twins_differs_from_the_doorstep_strip_recipe_in_its_kind_alone():
-    from conftest import compose_config
-
-    plain, porous = (
-        compose_config("run_dir=unused", f"experiment=research/{e}")
-        for e in ("orchard_doorstep_strip_twins", "orchard_porous_strip_twins")
+    (plain, porous), pool = _recipes_and_pool(
+        "research/orchard_doorstep_strip_twins", "research/orchard_porous_strip_twins"
     )
+    pool.refresh()
+    doors = [len(_doors_of_the_fruit_room(t.rows)) for t in pool.tasks[10:]]
+    assert min(doors) >= 1 and max(doors) >= 2  # its rooms' fronts are porous, one door or more
     assert porous.curriculum.fresh_kind == "orchard_porous_strip_twins"
     porous.curriculum.fresh_kind = plain.curriculum.fresh_kind
     assert porous == plain  # nothing else differs
