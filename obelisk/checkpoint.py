@@ -134,11 +134,23 @@ def load_checkpoint(path: str, kind: str, signature: dict | None = None) -> dict
     return data["payload"]
 
 
+def platform() -> dict:
+    """The numeric platform a run computed on. Training is deterministic under a seed on one machine, but
+    float kernels differ between torch versions and CPU instruction sets, so the same commit and seed can
+    train other weights elsewhere (``docs/results.md``, "The corner rooms again")."""
+    return {
+        "torch": str(torch.__version__),  # a plain str: TorchVersion would not load under weights_only
+        "cpu_capability": torch.backends.cpu.get_cpu_capability(),
+        "threads": torch.get_num_threads(),
+    }
+
+
 def manifest(cfg, **extra) -> dict:
-    """What produced an artefact: the command, seed, git commit and the given metrics."""
+    """What produced an artefact: the command, seed, git commit, numeric platform and the given metrics."""
     return {
         "command": "python run.py " + " ".join(sys.argv[1:]),
         "seed": int(cfg.seed),
         "git_commit": code_commit(),
+        "platform": platform(),
         **extra,
     }
