@@ -41,6 +41,7 @@ FRESH_KINDS = (
     "orchard_strip_room_angel_twins",
     "orchard_doorstep_strip_twins",
     "orchard_porous_strip_twins",
+    "orchard_strip_twins",
     "strip_room_twins",
 )
 ACTIONS = ("sample", "mode")  # the agent's actions at evaluation: sampled, or the most likely

@@ -93,9 +93,10 @@ class TaskPool:
             behind a wall across the map for the doorstep rooms), ``orchard_doorstep_strip_twins`` (half
             orchards, half such strip rooms with the agent on the fruit room's doorstep),
             ``orchard_porous_strip_twins`` (the same, the fruit room's front diggable cell by cell at
-            even odds) or ``strip_room_twins`` (every slot a strip room, fruit or poison).
+            even odds), ``orchard_strip_twins`` (the same, the agent one to three steps from a
+            doorstep) or ``strip_room_twins`` (every slot a strip room, fruit or poison).
         room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins``, the
-            two ``orchard_*_strip_twins``, ``strip_room_twins`` and the three angel-room kinds).
+            three ``orchard_*strip_twins``, ``strip_room_twins`` and the three angel-room kinds).
         room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins`` and its
             open kind).
         room_curse_scale: a cursed angel room's ``Task.angel_kill_scale``, below 0 (default -2: its kills

@@ -172,3 +172,15 @@ def test_experiment_orchard_porous_strip_twins_differs_from_the_doorstep_strip_r
     assert porous.curriculum.fresh_kind == "orchard_porous_strip_twins"
     porous.curriculum.fresh_kind = plain.curriculum.fresh_kind
     assert porous == plain  # nothing else differs
+
+
+def test_experiment_orchard_strip_twins_differs_from_the_doorstep_strip_recipe_in_where_the_agent_starts():
+    (doorstep, reach), pool = _recipes_and_pool("research/orchard_doorstep_strip_twins", "research/orchard_strip_twins")
+    pool.refresh()
+    rooms = pool.tasks[10:]
+    assert len(pool.tasks) == 20 and violations(pool.tasks) == []
+    assert {_steps_to_doorstep(t.rows) for t in rooms} <= {1, 2, 3}
+    assert all(walls(t.rows) not in benchmark_walls() for t in rooms)
+    assert reach.curriculum.fresh_kind == "orchard_strip_twins"
+    reach.curriculum.fresh_kind = doorstep.curriculum.fresh_kind
+    assert reach == doorstep  # nothing else differs

@@ -34,8 +34,8 @@ class FreshDraw:
         kind: what the slots draw (``obelisk.choices.FRESH_KINDS``).
         fresh_rooms: the probability that a random task has rooms (``random``).
         room_poison: the probability that a room twin's fruit is a poison (``orchard_room_twins``,
-            ``orchard_doorstep_strip_twins``, ``orchard_porous_strip_twins``, ``strip_room_twins`` and the
-            three angel-room kinds).
+            ``orchard_doorstep_strip_twins``, ``orchard_porous_strip_twins``, ``orchard_strip_twins``,
+            ``strip_room_twins`` and the three angel-room kinds).
         room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins``,
             ``orchard_room_open_angel_twins``, ``orchard_strip_room_angel_twins``).
         room_curse_scale: a cursed angel room's ``Task.angel_kill_scale``, below 0: its kills cost.
@@ -90,6 +90,9 @@ DRAWS: dict[str, Draw] = {
     ),
     "orchard_porous_strip_twins": lambda draw, n, generator, guarded: orchard_room_twins(
         n, generator, draw.room_poison, room_kind="porous_strip"
+    ),
+    "orchard_strip_twins": lambda draw, n, generator, guarded: orchard_room_twins(
+        n, generator, draw.room_poison, room_kind="strip"
     ),
     "strip_room_twins": lambda draw, n, generator, guarded: strip_room_twins(n, generator, draw.room_poison),
 }
