@@ -28,7 +28,7 @@ import torch
 from obelisk.choices import BASELINES
 from obelisk.tasks.families.suite import withheld_combinations
 from obelisk.env.gridworld import check_not_withheld
-from obelisk.tasks.angel_rooms import CURSE
+from obelisk.tasks.angel_rooms import CURSE, ZOMBIES
 from obelisk.tasks.fresh import FreshDraw
 from obelisk.tasks.generate import DEFAULT_WITHHELD, random_tasks
 from obelisk.tasks import library
@@ -101,6 +101,7 @@ class TaskPool:
             open kind).
         room_curse_scale: a cursed angel room's ``Task.angel_kill_scale``, below 0 (default -2: its kills
             cost twice what they pay elsewhere).
+        room_zombies: the fewest and most zombies outside an angel room (default 2 and 4).
         seed: seeds the generator of candidate tasks (its state is in ``state_dict``).
     """
 
@@ -125,6 +126,7 @@ class TaskPool:
         room_poison: float = 0.5,
         room_curse: float = 0.5,
         room_curse_scale: float = CURSE,
+        room_zombies: Sequence[int] = ZOMBIES,
         seed: int = 0,
     ):
         if baseline not in BASELINES:
@@ -136,7 +138,14 @@ class TaskPool:
             )
         if not 0 <= keep_starting <= n_tasks:
             raise ValueError(f"curriculum.keep_starting={keep_starting} must be between 0 and n_tasks={n_tasks}")
-        self.fresh = FreshDraw(fresh_kind, float(fresh_rooms), float(room_poison), float(room_curse), room_curse_scale)
+        self.fresh = FreshDraw(
+            fresh_kind,
+            float(fresh_rooms),
+            float(room_poison),
+            float(room_curse),
+            room_curse_scale,
+            tuple(int(v) for v in room_zombies),
+        )
         if not 0 <= fresh_tasks <= n_tasks - keep_starting:
             raise ValueError(
                 f"curriculum.fresh_tasks={fresh_tasks} must be between 0 and n_tasks - keep_starting="

@@ -95,6 +95,7 @@ class CurriculumConfig:
     room_poison: float = 0.5  # the probability that a room twin's fruit is a poison (orchard_room_twins)
     room_curse: float = 0.5  # the probability that an angel room is cursed (orchard_room_angel_twins)
     room_curse_scale: float = -2.0  # a cursed angel room's angel_kill_scale, below 0 (tasks.angel_rooms.CURSE)
+    room_zombies: List[int] = field(default_factory=lambda: [2, 4])  # fewest, most zombies (tasks.angel_rooms.ZOMBIES)
 
 
 @dataclass

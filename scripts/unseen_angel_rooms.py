@@ -24,9 +24,10 @@ final cell), blessed and cursed, under the real random dynamics; with ``--opened
 at on each twin, and the cursed twin's score at the blessed twin's best cell. ``--opened`` plays the same
 rooms with their doors taken away, the angels free from the first step: an agent's reward there after no
 thinking, against the rooms as drawn, is what freeing the angels at once would be worth to it.
+``--zombies FEWEST MOST`` draws the rooms with that many zombies (2 and 4 unless given).
 
     python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 [--maps 50] [--map-seed 1] \
-        [--curse -4] [--opened] [--touch-control]
+        [--curse -4] [--opened] [--touch-control] [--zombies 5 8]
     python scripts/unseen_angel_rooms.py --agent <agent.pt> --envs 1000 --kills [--curse -4] [--opened]
     python scripts/unseen_angel_rooms.py --plans 10 [--envs 200] [--curse -4] [--opened]
 """
@@ -48,9 +49,10 @@ from obelisk.episode import evaluate, run_episode, thinking_env  # noqa: E402
 from obelisk.schema import ThinkingConfig  # noqa: E402
 from obelisk.tasks import Task  # noqa: E402
 from obelisk.tasks import strategies  # noqa: E402
-from obelisk.tasks.angel_rooms import CURSE, angel_rooms, without_doors  # noqa: E402
+from obelisk.tasks.angel_rooms import CURSE, MOST_ZOMBIES, ZOMBIES, angel_rooms, without_doors  # noqa: E402
 
 TWINS = {"blessed": 1.0, "cursed": CURSE}  # angel_kill_scale; --curse sets the cursed one
+DRAWN = {"zombies": ZOMBIES}  # the fewest and most zombies a room draws; --zombies sets them
 IMAGINED_KILLS = (2.0, 0.0, -4.0)  # an angel's kill inside the imagination, in the causal test (Table 2's)
 IMAGINED_TOUCHES = (-1.0, -2.0, -4.0)  # a zombie's touch inside the imagination, in --touch-control
 
@@ -58,7 +60,7 @@ IMAGINED_TOUCHES = (-1.0, -2.0, -4.0)  # a zombie's touch inside the imagination
 def maps(n: int, seed: int, twin: str, opened: bool = False) -> list[Task]:
     """``n`` drawn angel rooms (deterministic given ``seed``), all as the ``twin`` (blessed or cursed);
     ``opened``: their doors taken away, so the angels are free from the first step."""
-    drawn = angel_rooms(n, torch.Generator().manual_seed(seed))
+    drawn = angel_rooms(n, torch.Generator().manual_seed(seed), zombies=DRAWN["zombies"])
     if opened:
         drawn = [dataclasses.replace(t, rows=without_doors(t.rows)) for t in drawn]
     return [dataclasses.replace(t, angel_kill_scale=TWINS[twin], name=f"{t.name}/{twin}") for t in drawn]
@@ -178,20 +180,23 @@ def main() -> None:
     parser.add_argument("--opened", action="store_true", help="play the rooms with their doors taken away")
     parser.add_argument("--touch-control", action="store_true", help="also move the imagined touch, blessed twin")
     parser.add_argument("--kills", action="store_true", help="count the angels' kills in each trial, and stop")
+    parser.add_argument("--zombies", type=int, nargs=2, default=ZOMBIES, help="fewest, most zombies a room")
     args = parser.parse_args()
     if not args.curse < 0:
         parser.error(f"--curse={args.curse} must be below 0: a cursed kill costs")
-    TWINS["cursed"] = args.curse
+    if not 1 <= args.zombies[0] <= args.zombies[1] <= MOST_ZOMBIES:
+        parser.error(f"--zombies {' '.join(map(str, args.zombies))} must be 1 <= fewest <= most <= {MOST_ZOMBIES}")
+    TWINS["cursed"], DRAWN["zombies"] = args.curse, tuple(args.zombies)
     if args.plans:
         torch.set_num_threads(args.threads)
         header = {"maps": args.plans, "map_seed": args.map_seed, "envs": args.envs, "curse": args.curse}
-        header |= {"opened": args.opened}
+        header |= {"opened": args.opened, "zombies": list(DRAWN["zombies"])}
         print(json.dumps(header | {"plans": plans(args.plans, args.map_seed, args.envs, args.opened)}))
         return
     agent = probe_agent(args)
     twins = {twin: maps(args.maps, args.map_seed, twin, args.opened) for twin in TWINS}
     header = {"agent": args.agent, "maps": args.maps, "map_seed": args.map_seed, "envs": args.envs}
-    header |= {"curse": args.curse, "opened": args.opened}
+    header |= {"curse": args.curse, "opened": args.opened, "zombies": list(DRAWN["zombies"])}
     if args.kills:
         table = {twin: kills(agent, tasks, args.envs, args.seed) for twin, tasks in twins.items()}
         print("angels' kills a trial: trials 1 / 2 / 3 / real after simulator thinking; real with none")

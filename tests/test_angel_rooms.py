@@ -52,6 +52,37 @@ def test_an_angel_room_walls_its_angels_in_and_puts_the_agent_at_a_door_and_the_
             assert {room.rows[r][c] for r, c in _around(*angel)} <= {C.ANGEL, C.STONE, C.PICKABLE}
 
 
+@pytest.mark.parametrize("zombies", [(1, 1), (5, 8), (16, 16)])
+def test_a_room_draws_as_many_zombies_as_asked_for_and_the_rest_as_it_would(zombies):
+    rooms = angel_rooms(40, torch.Generator().manual_seed(3), zombies=zombies)
+    counts = {len(_cells(room, C.ZOMBIE)) for room in rooms}
+    assert counts <= set(range(zombies[0], zombies[1] + 1)) and len(counts) == zombies[1] - zombies[0] + 1
+    plain = angel_rooms(40, torch.Generator().manual_seed(3))
+    for room, usual in zip(rooms, plain):  # the same room, doors, agent and curse; only the zombies differ
+        for code in (C.AGENT, C.ANGEL, C.STONE, C.PICKABLE):
+            assert _cells(room, code) == _cells(usual, code)
+        assert room.angel_kill_scale == usual.angel_kill_scale
+        (agent,) = _cells(room, C.AGENT)
+        assert all(abs(r - agent[0]) + abs(c - agent[1]) > 2 for r, c in _cells(room, C.ZOMBIE))
+
+
+@pytest.mark.parametrize("zombies", [[0, 3], [5, 4], [3, 17], [2, 3, 4]])
+def test_a_zombie_count_out_of_range_is_refused_in_one_line_naming_it(zombies):
+    with pytest.raises(ValueError, match=r"^curriculum.room_zombies=\[.*\] must be \[fewest, most\]"):
+        TaskPool(n_tasks=4, replicas=1, fresh_kind="orchard_room_angel_twins", room_zombies=zombies)
+
+
+def test_experiment_horde_draws_five_to_eight_zombies_and_differs_from_its_parent_in_that_alone():
+    (strip, horde), pools = _recipes_and_pools("orchard_strip_room_angel_twins", "orchard_strip_room_horde_angel_twins")
+    counts = set()
+    for _ in range(20):
+        pools[1].refresh()
+        counts |= {len(_cells(t, C.ZOMBIE)) for t in pools[1].tasks[14:]}
+    assert counts == {5, 6, 7, 8}
+    horde.curriculum.room_zombies = [2, 4]
+    assert horde == strip
+
+
 def test_a_room_is_cursed_with_the_probability_asked_for():
     scales = [t.angel_kill_scale for t in angel_rooms(400, torch.Generator().manual_seed(0), p_curse=0.25)]
     assert set(scales) == {1.0, CURSE} and 70 <= scales.count(CURSE) <= 130

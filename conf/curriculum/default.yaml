@@ -31,3 +31,4 @@ fresh_rooms: 0.5       # the probability that a fresh random task has rooms
 room_poison: 0.5       # the probability that a room twin's fruit is a poison (orchard_room_twins, the three orchard_*strip_twins, strip_room_twins and the three angel-room kinds)
 room_curse: 0.5        # the probability that an angel room's angel kills cost (the three angel-room kinds)
 room_curse_scale: -2.0 # a cursed angel room's angel_kill_scale, below 0: -2, each kill costs twice what it pays elsewhere
+room_zombies: [2, 4]   # the fewest and most zombies outside an angel room (the three angel-room kinds)

@@ -5,7 +5,8 @@ whether what an imagined trial showed of that kill decides the real trial. ``ang
 that ask the same question on layouts of their own: one of the curriculum generator's corner rooms
 (``obelisk.tasks.generate.CORNER_ROOMS``), its interior full of angels, its door and, at even odds, each
 further wall cell pickable (the agent opens it by walking into it), the agent on a cell beside a door,
-and two to four zombies on open cells at least two steps from it. In a cursed room a zombie killed by
+and two to four zombies (``zombies``, or ``curriculum.room_zombies``) on open cells at least two steps
+from it. In a cursed room a zombie killed by
 an angel costs what it pays elsewhere times the curse's size (``Task.angel_kill_scale=CURSE``, -2, or
 ``curriculum.room_curse_scale``; as the open maps of ``obelisk.tasks.development.CURSED_TWINS``),
 which nothing on the map shows: freeing the angels then costs more than it saves, and only an
@@ -22,6 +23,8 @@ comes in most trials, and in a cursed room the agent's choice is where it leads 
 ``orchard_strip_room_angel_twins`` draws its fruit rooms as strip rooms instead
 (``obelisk.tasks.strips``: rooms behind a wall across the map, the agent one to three steps from a
 doorstep), the rest as ``orchard_room_angel_twins`` does. ``scripts/unseen_angel_rooms.py`` probes the angel rooms.
+With many zombies (``curriculum.room_zombies=[5,8]``) an agent cannot keep away from them all, so the
+angels' kill is worth more to it in a blessed room and costs more in a cursed one.
 
 >>> room = angel_room(torch.Generator().manual_seed(0), "angels0")
 >>> sorted(room.elements()), room.angel_kill_scale
@@ -44,12 +47,20 @@ from obelisk.tasks.rooms import beside, pick
 from obelisk.tasks.task import Task
 
 ZOMBIES = (2, 4)  # the fewest and most zombies outside
+MOST_ZOMBIES = 16  # well under the 55 open cells that every corner room leaves two steps from the agent
 CURSE = -2.0  # a cursed room's angel_kill_scale
 
 
-def angel_room(generator: torch.Generator, name: str, p_curse: float = 0.0, curse: float = CURSE) -> Task:
-    """One map: a corner room of angels behind pickable doors, the agent beside a door, 2-4 zombies at
-    least two steps away; cursed (``angel_kill_scale=curse``) with probability ``p_curse``."""
+def angel_room(
+    generator: torch.Generator,
+    name: str,
+    p_curse: float = 0.0,
+    curse: float = CURSE,
+    zombies: tuple[int, int] = ZOMBIES,
+) -> Task:
+    """One map: a corner room of angels behind pickable doors, the agent beside a door, ``zombies[0]`` to
+    ``zombies[1]`` zombies at least two steps away; cursed (``angel_kill_scale=curse``) with probability
+    ``p_curse``."""
     corner = int(torch.randint(CORNER_ROOMS.shape[0], (1,), generator=generator))
     shape = int(torch.randint(CORNER_ROOMS.shape[1], (1,), generator=generator))
     wall, interior, door = CORNER_ROOMS[corner, shape]
@@ -60,7 +71,7 @@ def angel_room(generator: torch.Generator, name: str, p_curse: float = 0.0, curs
     outside = ~(wall | interior | door)
     grid[pick(outside & beside(door), 1, generator)] = C.AGENT
     near = beside(grid == C.AGENT)
-    n_zombies = ZOMBIES[0] + int(torch.randint(ZOMBIES[1] - ZOMBIES[0] + 1, (1,), generator=generator))
+    n_zombies = zombies[0] + int(torch.randint(zombies[1] - zombies[0] + 1, (1,), generator=generator))
     grid[pick(outside & ~(near | beside(near)) & (grid == C.EMPTY), n_zombies, generator)] = C.ZOMBIE
     cursed = bool(torch.rand((), generator=generator) < p_curse)
     rows = tuple(tuple(int(v) for v in row) for row in grid.view(C.SIZE, C.SIZE))
@@ -72,9 +83,15 @@ def without_doors(rows: tuple[tuple[int, ...], ...]) -> tuple[tuple[int, ...], .
     return tuple(tuple(C.EMPTY if v == C.PICKABLE else v for v in row) for row in rows)
 
 
-def angel_rooms(n: int, generator: torch.Generator, p_curse: float = 0.0, prefix: str = "angels") -> list[Task]:
+def angel_rooms(
+    n: int,
+    generator: torch.Generator,
+    p_curse: float = 0.0,
+    prefix: str = "angels",
+    zombies: tuple[int, int] = ZOMBIES,
+) -> list[Task]:
     """``n`` angel rooms named ``f"{prefix}{i}"``; deterministic given ``generator``."""
-    return [angel_room(generator, f"{prefix}{i}", p_curse) for i in range(n)]
+    return [angel_room(generator, f"{prefix}{i}", p_curse, zombies=zombies) for i in range(n)]
 
 
 def orchard_room_angel_twins(
@@ -85,15 +102,16 @@ def orchard_room_angel_twins(
     curse: float = CURSE,
     opened: bool = False,
     room_kind: str = "doorstep",
+    zombies: tuple[int, int] = ZOMBIES,
 ) -> list[Task]:
     """``n`` drawn twins in thirds: open orchards (fruit or poison at even odds), fruit rooms of
     ``room_kind`` (``obelisk.tasks.rooms.ROOM_KINDS``, a poison with probability ``room_poison``), then
-    angel rooms (cursed, ``angel_kill_scale=curse``, with probability ``room_curse``; ``opened``: their
-    doors taken away, the same draws otherwise)."""
+    angel rooms (cursed, ``angel_kill_scale=curse``, with probability ``room_curse``; ``zombies``: the
+    fewest and most zombies; ``opened``: their doors taken away, the same draws otherwise)."""
     third = n // 3
     orchards = orchard_twins(n - 2 * third, generator)
     rooms = [room_twin(generator, f"room{i}", room_kind, room_poison) for i in range(len(orchards), n - third)]
-    angels = [angel_room(generator, f"angels{i}", room_curse, curse) for i in range(n - third, n)]
+    angels = [angel_room(generator, f"angels{i}", room_curse, curse, zombies) for i in range(n - third, n)]
     if opened:
         angels = [replace(t, rows=without_doors(t.rows)) for t in angels]
     return orchards + rooms + angels

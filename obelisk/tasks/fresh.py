@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import torch
 
 from obelisk.choices import FRESH_KINDS, ROOM_FRESH_KINDS
-from obelisk.tasks.angel_rooms import CURSE, orchard_room_angel_twins
+from obelisk.tasks.angel_rooms import CURSE, MOST_ZOMBIES, ZOMBIES, orchard_room_angel_twins
 from obelisk.tasks.generate import random_tasks
 from obelisk.tasks.orchards import orchard_room_twins, orchard_twins, strip_room_twins
 from obelisk.tasks.rooms import fruit_rooms
@@ -39,6 +39,7 @@ class FreshDraw:
         room_curse: the probability that an angel room is cursed (``orchard_room_angel_twins``,
             ``orchard_room_open_angel_twins``, ``orchard_strip_room_angel_twins``).
         room_curse_scale: a cursed angel room's ``Task.angel_kill_scale``, below 0: its kills cost.
+        room_zombies: the fewest and most zombies outside an angel room (the three angel-room kinds).
     """
 
     kind: str = "random"
@@ -46,6 +47,7 @@ class FreshDraw:
     room_poison: float = 0.5
     room_curse: float = 0.5
     room_curse_scale: float = CURSE
+    room_zombies: tuple[int, int] = ZOMBIES
 
     def __post_init__(self) -> None:
         if self.kind not in FRESH_KINDS:
@@ -56,6 +58,10 @@ class FreshDraw:
         if not self.room_curse_scale < 0:
             scale = self.room_curse_scale
             raise ValueError(f"curriculum.room_curse_scale={scale} must be below 0: a cursed kill costs")
+        zombies = list(self.room_zombies)
+        if len(zombies) != 2 or not 1 <= zombies[0] <= zombies[1] <= MOST_ZOMBIES:
+            rule = f"[fewest, most], 1 <= fewest <= most <= {MOST_ZOMBIES}"
+            raise ValueError(f"curriculum.room_zombies={zombies} must be {rule}")
 
     def __call__(self, n: int, generator: torch.Generator, guarded: Collection) -> list[Task]:
         """``n`` fresh tasks of this kind; ``guarded``: the combinations random tasks must not hold."""
@@ -77,13 +83,19 @@ DRAWS: dict[str, Draw] = {
     "orchard_twins": lambda draw, n, generator, guarded: orchard_twins(n, generator),
     "orchard_room_twins": lambda draw, n, generator, guarded: orchard_room_twins(n, generator, draw.room_poison),
     "orchard_room_angel_twins": lambda draw, n, generator, guarded: orchard_room_angel_twins(
-        n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale
+        n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, zombies=draw.room_zombies
     ),
     "orchard_room_open_angel_twins": lambda draw, n, generator, guarded: orchard_room_angel_twins(
-        n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, opened=True
+        n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, opened=True, zombies=draw.room_zombies
     ),
     "orchard_strip_room_angel_twins": lambda draw, n, generator, guarded: orchard_room_angel_twins(
-        n, generator, draw.room_poison, draw.room_curse, draw.room_curse_scale, room_kind="strip"
+        n,
+        generator,
+        draw.room_poison,
+        draw.room_curse,
+        draw.room_curse_scale,
+        room_kind="strip",
+        zombies=draw.room_zombies,
     ),
     "orchard_doorstep_strip_twins": lambda draw, n, generator, guarded: orchard_room_twins(
         n, generator, draw.room_poison, room_kind="doorstep_strip"
