@@ -109,6 +109,15 @@ def test_the_first_angel_room_of_seed_1_is_this_map():  # the probe's maps stay 
     assert {t.angel_kill_scale for t in blessed} == {1.0} and {t.angel_kill_scale for t in cursed} == {CURSE}
 
 
+def test_the_probe_draws_its_rooms_with_the_zombies_asked_for(monkeypatch):
+    import unseen_angel_rooms
+
+    monkeypatch.setitem(unseen_angel_rooms.DRAWN, "zombies", (6, 6))
+    horde, usual = maps(5, seed=1, twin="cursed"), angel_rooms(5, torch.Generator().manual_seed(1))
+    assert {len(_cells(t, C.ZOMBIE)) for t in horde} == {6}
+    assert [_cells(t, C.AGENT) for t in horde] == [_cells(t, C.AGENT) for t in usual]
+
+
 def test_opened_rooms_are_the_same_rooms_with_their_doors_empty():
     drawn, opened = maps(10, seed=1, twin="cursed"), maps(10, seed=1, twin="cursed", opened=True)
     for room, free in zip(drawn, opened):
