@@ -8,8 +8,8 @@ further wall cell pickable (the agent opens it by walking into it), the agent on
 and two to four zombies (``zombies``, or ``curriculum.room_zombies``) on open cells at least two steps
 from it. In a cursed room a zombie killed by an angel costs what it pays elsewhere times the curse's size
 (``Task.angel_kill_scale=CURSE``, -2, or ``curriculum.room_curse_scale``; as the open maps of
-``obelisk.tasks.development.CURSED_TWINS``), which nothing on the map shows: freeing the angels then costs more than it saves, and only an
-imagined trial that frees them tells the two apart.
+``obelisk.tasks.development.CURSED_TWINS``), which nothing on the map shows: freeing the angels then
+costs more than it saves, and only an imagined trial that frees them tells the two apart.
 
 There is no killer, fruit tree, cow or diggable cell, so no benchmark family's withheld combination
 (zombie + angel + killer among them) and no benchmark map. ``orchard_room_angel_twins`` fills a third
@@ -21,10 +21,11 @@ angels' kill, each read in imagination, are the two halves the test task puts to
 comes in most trials, and in a cursed room the agent's choice is where it leads the zombies.
 ``orchard_strip_room_angel_twins`` draws its fruit rooms as strip rooms instead
 (``obelisk.tasks.strips``: rooms behind a wall across the map, the agent one to three steps from a
-doorstep), the rest as ``orchard_room_angel_twins`` does. ``scripts/unseen_angel_rooms.py`` probes the angel rooms.
-Five to eight zombies (``curriculum.room_zombies=[5,8]``) are harder to keep away from than two to four,
-so freeing the angels is worth more to an agent in a blessed room (7.48 against 2.50 to one agent,
-``docs/results.md``, "Angel rooms with a horde of zombies") and costs more in a cursed one.
+doorstep), the rest as ``orchard_room_angel_twins`` does. ``scripts/unseen_angel_rooms.py`` probes
+the angel rooms. Five to eight zombies (``curriculum.room_zombies=[5,8]``) are harder to keep away from
+than two to four, so freeing the angels is worth more to an agent in a blessed room (7.48 against 2.50
+to one agent) and costs more in a cursed one; an agent trained among them learnt to free no more often
+(``docs/results.md``, "Angel rooms with a horde of zombies").
 
 >>> room = angel_room(torch.Generator().manual_seed(0), "angels0")
 >>> sorted(room.elements()), room.angel_kill_scale
